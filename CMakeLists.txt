@@ -1,0 +1,83 @@
+cmake_minimum_required(VERSION 3.20)
+project(hexmpc VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(HEXMPC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HEXMPC_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(HEXMPC_BUILD_BENCH "Build the Google Benchmark microbenchmarks" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(SUNDIALS REQUIRED COMPONENTS cvode)
+find_package(NLopt REQUIRED)
+find_package(Threads REQUIRED)
+
+# SUNDIALS 6.4 (Debian 12) exports SUNDIALS::cvode_shared; newer releases also SUNDIALS::cvode.
+if(TARGET SUNDIALS::cvode)
+  set(HEXMPC_CVODE SUNDIALS::cvode)
+else()
+  set(HEXMPC_CVODE SUNDIALS::cvode_shared)
+endif()
+
+add_compile_options(-Wall -Wextra)
+if(HEXMPC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The core: every layer below app/. Each layer is a directory; tests/layering.sh checks that a
+# lower layer never includes a higher one.
+file(GLOB_RECURSE HEXMPC_CORE_SOURCES CONFIGURE_DEPENDS
+  src/model/*.cpp src/ocp/*.cpp src/solver/*.cpp src/equilibrium/*.cpp src/sim/*.cpp src/io/*.cpp
+  src/batch/*.cpp)
+add_library(hexmpc_core STATIC ${HEXMPC_CORE_SOURCES})
+target_include_directories(hexmpc_core PUBLIC src)
+target_compile_definitions(hexmpc_core PUBLIC JSON_DIAGNOSTICS=1
+  HEXMPC_VERSION="${PROJECT_VERSION}"
+  HEXMPC_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+  HEXMPC_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
+target_link_libraries(hexmpc_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ${HEXMPC_CVODE}
+  NLopt::nlopt Threads::Threads)
+
+file(GLOB HEXMPC_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
+list(FILTER HEXMPC_APP_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
+add_library(hexmpc_app STATIC ${HEXMPC_APP_SOURCES})
+target_link_libraries(hexmpc_app PUBLIC hexmpc_core CLI11::CLI11)
+
+add_executable(hexmpc src/app/main.cpp)
+target_link_libraries(hexmpc PRIVATE hexmpc_app)
+set_target_properties(hexmpc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+if(HEXMPC_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  file(GLOB_RECURSE HEXMPC_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
+  add_executable(hexmpc_tests ${HEXMPC_TEST_SOURCES})
+  target_include_directories(hexmpc_tests PRIVATE tests)
+  target_link_libraries(hexmpc_tests PRIVATE hexmpc_app GTest::gtest GTest::gtest_main)
+  target_compile_definitions(hexmpc_tests PRIVATE
+    HEXMPC_SOURCE_DIR="${CMAKE_SOURCE_DIR}" HEXMPC_BINARY="$<TARGET_FILE:hexmpc>")
+  add_dependencies(hexmpc_tests hexmpc)
+  gtest_discover_tests(hexmpc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  add_test(NAME layering COMMAND bash ${CMAKE_SOURCE_DIR}/tests/layering.sh ${CMAKE_SOURCE_DIR}/src)
+  set_tests_properties(layering PROPERTIES LABELS unit)
+endif()
+
+if(HEXMPC_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  file(GLOB HEXMPC_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
+  if(benchmark_FOUND AND HEXMPC_BENCH_SOURCES)
+    add_executable(hexmpc_microbench ${HEXMPC_BENCH_SOURCES})
+    target_link_libraries(hexmpc_microbench PRIVATE hexmpc_core benchmark::benchmark)
+  endif()
+endif()

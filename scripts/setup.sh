@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages hexmpc needs to build and test, only those that are missing.
+# Safe to run again: when everything is present it installs nothing and changes nothing.
+set -euo pipefail
+
+packages=(
+  build-essential cmake
+  libeigen3-dev        # Eigen: fixed-size linear algebra on the hot path
+  libcli11-dev         # CLI11: command line
+  nlohmann-json3-dev   # nlohmann-json: scenario files and summaries
+  libsundials-dev      # SUNDIALS CVODE: the plant integrator
+  libnlopt-cxx-dev     # NLopt (SLSQP): the Appendix B equilibrium optimisation
+  libgtest-dev         # GoogleTest
+  libbenchmark-dev     # Google Benchmark
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all build dependencies are installed"
+  exit 0
+fi
+
+echo "setup: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+$SUDO apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,23 @@
+#pragma once
+// Fixed-size types shared by every layer. Sizes are compile-time so the hot path never allocates.
+#include <Eigen/Dense>
+
+namespace hexmpc {
+
+inline constexpr int kRotorCount = 6;
+
+using Vec3 = Eigen::Vector3d;
+using Vec4 = Eigen::Vector4d;
+using Mat3 = Eigen::Matrix3d;
+using Thrusts = Eigen::Matrix<double, kRotorCount, 1>;
+using ThrustToTorque = Eigen::Matrix<double, 3, kRotorCount>;
+
+}  // namespace hexmpc
+
+namespace hexmpc::model {
+
+/// Outcome of one model evaluation. The Euler-angle model is singular at pitch = +-90 degrees
+/// (W(eta) of Eq. B.14 loses rank); its derivatives are then not returned and the caller stops.
+enum class ModelStatus { ok, singular };
+
+}  // namespace hexmpc::model

@@ -1,0 +1,162 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "model/euler_model.hpp"
+#include "model/quaternion_model.hpp"
+#include "model/state_conversion.hpp"
+#include "support/finite_difference.hpp"
+
+namespace hexmpc::model {
+namespace {
+
+QuaternionModel::State random_quaternion_state(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  QuaternionModel::State x;
+  for (int i = 0; i < 9; ++i) x[i] = u(rng);
+  std::normal_distribution<double> n(0.0, 1.0);
+  x.segment<4>(9) = Vec4(n(rng), n(rng), n(rng), n(rng)).normalized();
+  return x;
+}
+
+Thrusts random_thrusts(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(0.1, 12.0);
+  Thrusts t;
+  for (int i = 0; i < 6; ++i) t[i] = u(rng);
+  return t;
+}
+
+TEST(QuaternionModel, HoverIsAnEquilibrium) {
+  const Airframe a;
+  const QuaternionModel m(a);
+  QuaternionModel::State x = QuaternionModel::State::Zero(), dx;
+  x[9] = 1.0;
+  m.f(x, Thrusts::Constant(a.hover_thrust_six()), dx);
+  EXPECT_LT(dx.cwiseAbs().maxCoeff(), 1e-14);  // a few ulps of g
+}
+
+TEST(QuaternionModel, StateDerivativeMatchesEquation8) {
+  const Airframe a;
+  const QuaternionModel m(a);
+  std::mt19937 rng(10);
+  for (int n = 0; n < 20; ++n) {
+    const auto x = random_quaternion_state(rng);
+    const Thrusts u = random_thrusts(rng);
+    QuaternionModel::State dx;
+    m.f(x, u, dx);
+    const Vec3 w = x.segment<3>(6);
+    const Vec4 q = x.segment<4>(9);
+    const Vec3 acc = rotation_matrix(q) * Vec3(0, 0, u.sum()) / a.mass() - Vec3(0, 0, a.gravity());
+    const Vec3 wdot = -a.inertia_inverse() * (w.cross(a.inertia() * w) - a.thrust_to_torque() * u + a.drag() * w);
+    const Vec4 qdot = 0.5 * omega_matrix(w) * q;
+    EXPECT_LT((dx.segment<3>(0) - x.segment<3>(3)).norm(), 1e-15);
+    EXPECT_LT((dx.segment<3>(3) - acc).norm(), 1e-12);
+    EXPECT_LT((dx.segment<3>(6) - wdot).norm(), 1e-10);
+    EXPECT_LT((dx.segment<4>(9) - qdot).norm(), 1e-13);
+  }
+}
+
+TEST(QuaternionModel, AdjointProductsMatchFiniteDifferences) {
+  const Airframe a;
+  const QuaternionModel m(a);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    const auto x = random_quaternion_state(rng);
+    const Thrusts u = random_thrusts(rng);
+    QuaternionModel::State lambda;
+    for (int i = 0; i < 13; ++i) lambda[i] = n(rng);
+    auto g_x = [&](const QuaternionModel::State& xx) {
+      QuaternionModel::State dx;
+      m.f(xx, u, dx);
+      return lambda.dot(dx);
+    };
+    auto g_u = [&](const Thrusts& uu) {
+      QuaternionModel::State dx;
+      m.f(x, uu, dx);
+      return lambda.dot(dx);
+    };
+    QuaternionModel::State fx;
+    Thrusts fu;
+    m.f_x_transpose(x, u, lambda, fx);
+    m.f_u_transpose(x, u, lambda, fu);
+    EXPECT_LT(test::relative_error(fx, test::central_gradient<13>(g_x, x)), 1e-6) << "trial " << trial;
+    EXPECT_LT(test::relative_error(fu, test::central_gradient<6>(g_u, u)), 1e-6) << "trial " << trial;
+  }
+}
+
+TEST(EulerModel, AdjointProductsMatchFiniteDifferences) {
+  const Airframe a;
+  const EulerModel m(a);
+  std::mt19937 rng(12);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> pitch(-1.3, 1.3), angle(-3.1, 3.1), other(-3, 3);
+  for (int trial = 0; trial < 50; ++trial) {
+    EulerModel::State x, lambda;
+    for (int i = 0; i < 9; ++i) x[i] = other(rng);
+    x[9] = angle(rng);
+    x[10] = pitch(rng);
+    x[11] = angle(rng);
+    for (int i = 0; i < 12; ++i) lambda[i] = n(rng);
+    const Thrusts u = random_thrusts(rng);
+    auto g_x = [&](const EulerModel::State& xx) {
+      EulerModel::State dx = EulerModel::State::Zero();
+      m.f(xx, u, dx);
+      return lambda.dot(dx);
+    };
+    auto g_u = [&](const Thrusts& uu) {
+      EulerModel::State dx = EulerModel::State::Zero();
+      m.f(x, uu, dx);
+      return lambda.dot(dx);
+    };
+    EulerModel::State fx = EulerModel::State::Zero();
+    Thrusts fu = Thrusts::Zero();
+    ASSERT_EQ(m.f_x_transpose(x, u, lambda, fx), ModelStatus::ok);
+    ASSERT_EQ(m.f_u_transpose(x, u, lambda, fu), ModelStatus::ok);
+    EXPECT_LT(test::relative_error(fx, test::central_gradient<12>(g_x, x)), 1e-6) << "trial " << trial;
+    EXPECT_LT(test::relative_error(fu, test::central_gradient<6>(g_u, u)), 1e-6) << "trial " << trial;
+  }
+}
+
+TEST(EulerModel, AgreesWithQuaternionModelThroughConversion) {
+  // At any regular attitude the two models describe the same motion: the Euler state's
+  // derivative equals the derivative of the converted quaternion state's Euler angles.
+  const Airframe a;
+  const QuaternionModel mq(a);
+  const EulerModel me(a);
+  std::mt19937 rng(13);
+  for (int n = 0; n < 50; ++n) {
+    auto xq = random_quaternion_state(rng);
+    const Vec3 eta = quaternion_to_euler(xq.segment<4>(9));
+    if (std::abs(std::cos(eta[1])) < 0.1) continue;
+    const Thrusts u = random_thrusts(rng);
+    QuaternionModel::State dq = QuaternionModel::State::Zero();
+    EulerModel::State de = EulerModel::State::Zero();
+    mq.f(xq, u, dq);
+    ASSERT_EQ(me.f(to_euler_state(xq), u, de), ModelStatus::ok);
+    const double h = 1e-6;
+    const Vec3 eta_dot = (quaternion_to_euler((xq.segment<4>(9) + h * dq.segment<4>(9)).normalized()) -
+                          quaternion_to_euler((xq.segment<4>(9) - h * dq.segment<4>(9)).normalized())) /
+                         (2 * h);
+    EXPECT_LT((de.head<9>() - dq.head<9>()).norm(), 1e-10);
+    EXPECT_LT((de.tail<3>() - eta_dot).norm(), 1e-6);
+  }
+}
+
+TEST(EulerModel, ReportsSingularityAtNinetyDegreesPitch) {
+  const Airframe a;
+  const EulerModel m(a);
+  EulerModel::State x = EulerModel::State::Zero(), dx = x, out = x;
+  x[10] = 3.14159265358979323846 / 2;
+  const Thrusts u = Thrusts::Constant(2.0);
+  EXPECT_EQ(m.f(x, u, dx), ModelStatus::singular);
+  EXPECT_EQ(m.f_x_transpose(x, u, x, out), ModelStatus::singular);
+  Thrusts fu = Thrusts::Zero();
+  EXPECT_EQ(m.f_u_transpose(x, u, x, fu), ModelStatus::singular);
+  x[10] = 1.5;
+  EXPECT_EQ(m.f(x, u, dx), ModelStatus::ok);
+  EXPECT_TRUE(dx.allFinite());
+}
+
+}  // namespace
+}  // namespace hexmpc::model
