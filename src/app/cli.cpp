@@ -16,6 +16,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   CommandContext ctx{out, err, {}};
   add_run_command(app, ctx);
   add_validate_command(app, ctx);
+  add_equilibrium_command(app, ctx);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

@@ -56,12 +56,12 @@ Airframe::Airframe(const AirframeParameters& p) : p_(p) {
   inertia_inverse_ = p.inertia.inverse();
 
   // Eq. (3): the thrust f_i e3 acting at r_i = l [cos a_i, sin a_i, 0] gives r_i x f_i e3 =
-  // f_i [r_iy, -r_ix, 0]; the reaction torque is +-k f_i about body z.
-  constexpr double kPi = 3.14159265358979323846;
+  // f_i [r_iy, -r_ix, 0]; the reaction torque is +-k f_i about body z. Exact cosines and sines of
+  // the azimuths (multiples of 30 degrees), so opposite rotors cancel exactly in a hover.
   for (int r = 1; r <= kRotorCount; ++r) {
-    const double a = rotor_azimuth_deg(r) * kPi / 180.0;
-    T_(0, r - 1) = p.arm_length * std::sin(a);
-    T_(1, r - 1) = -p.arm_length * std::cos(a);
+    const Eigen::Vector2d d = rotor_direction(r);
+    T_(0, r - 1) = p.arm_length * d.y();
+    T_(1, r - 1) = -p.arm_length * d.x();
     T_(2, r - 1) = p.rotor_coefficient * rotor_spin(r);
   }
   D_ = Mat3::Zero();

@@ -3,6 +3,7 @@
 // translation by R(eta) of Eq. (B.13), Euler's equation (6) with drag -D w, and the kinematics
 // eta_dot = W(eta)^-1 w from Eq. (B.14). Singular at pitch = +-90 degrees.
 #include <cmath>
+#include <limits>
 #include <string_view>
 
 #include "model/airframe.hpp"
@@ -29,8 +30,10 @@ class EulerModel {
 
   static bool is_singular(const State& x) { return std::abs(std::cos(x[kAttitude + 1])) < kSingularCosPitch; }
 
+  // At a singular attitude each function fills its output with NaN and returns singular, so a
+  // caller that ignores the status still cannot use a number that means nothing.
   ModelStatus f(const State& x, const Thrusts& u, State& dx) const {
-    if (is_singular(x)) return ModelStatus::singular;
+    if (is_singular(x)) return fill_nan(dx);
     const Vec3 w = x.segment<3>(kRates);
     const double cf = std::cos(x[kAttitude]), sf = std::sin(x[kAttitude]);
     const double ct = std::cos(x[kAttitude + 1]), st = std::sin(x[kAttitude + 1]);
@@ -50,7 +53,7 @@ class EulerModel {
   }
 
   ModelStatus f_x_transpose(const State& x, const Thrusts& u, const State& lambda, State& out) const {
-    if (is_singular(x)) return ModelStatus::singular;
+    if (is_singular(x)) return fill_nan(out);
     const Vec3 w = x.segment<3>(kRates);
     const double cf = std::cos(x[kAttitude]), sf = std::sin(x[kAttitude]);
     const double ct = std::cos(x[kAttitude + 1]), st = std::sin(x[kAttitude + 1]);
@@ -80,7 +83,7 @@ class EulerModel {
   }
 
   ModelStatus f_u_transpose(const State& x, const Thrusts& /*u*/, const State& lambda, Thrusts& out) const {
-    if (is_singular(x)) return ModelStatus::singular;
+    if (is_singular(x)) return fill_nan(out);
     const double cf = std::cos(x[kAttitude]), sf = std::sin(x[kAttitude]);
     const double ct = std::cos(x[kAttitude + 1]), st = std::sin(x[kAttitude + 1]);
     const double cp = std::cos(x[kAttitude + 2]), sp = std::sin(x[kAttitude + 2]);
@@ -91,6 +94,11 @@ class EulerModel {
   }
 
  private:
+  template <class V>
+  static ModelStatus fill_nan(V& v) {
+    v.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return ModelStatus::singular;
+  }
   double mass_, gravity_;
   Mat3 inertia_, inertia_inverse_;
   ThrustToTorque torque_per_thrust_;

@@ -1,5 +1,6 @@
 #include "model/rotors.hpp"
 
+#include <cmath>
 #include <sstream>
 
 #include "model/errors.hpp"
@@ -10,6 +11,19 @@ double rotor_azimuth_deg(int rotor) {
   static constexpr std::array<double, kRotorCount> kAzimuth{-30.0, -90.0, -150.0, 150.0, 90.0, 30.0};
   if (rotor < 1 || rotor > kRotorCount) throw ParameterError("", "rotor index must be 1..6");
   return kAzimuth[static_cast<std::size_t>(rotor - 1)];
+}
+
+Eigen::Vector2d rotor_direction(int rotor) {
+  const double c = std::sqrt(3.0) / 2.0;
+  switch (rotor) {
+    case 1: return {c, -0.5};
+    case 2: return {0.0, -1.0};
+    case 3: return {-c, -0.5};
+    case 4: return {-c, 0.5};
+    case 5: return {0.0, 1.0};
+    case 6: return {c, 0.5};
+    default: throw ParameterError("", "rotor index must be 1..6");
+  }
 }
 
 int rotor_spin(int rotor) {

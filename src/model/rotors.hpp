@@ -13,6 +13,10 @@ namespace hexmpc::model {
 /// The layout follows from the columns of T in Eq. (3): -30, -90, -150, 150, 90, 30 degrees.
 double rotor_azimuth_deg(int rotor);
 
+/// Unit vector (cos a, sin a) from the centre to rotor i in the body x-y plane, exact for the
+/// azimuths above (sqrt(3)/2 and 1/2).
+Eigen::Vector2d rotor_direction(int rotor);
+
 /// Spin direction of rotor i: +1 for rotors 1, 3, 5 (yaw torque +k f), -1 for 2, 4, 6 (Eq. 3).
 int rotor_spin(int rotor);
 

@@ -25,3 +25,20 @@ double relative_error(const A& a, const B& b) {
 }
 
 }  // namespace hexmpc::test
+
+namespace hexmpc::test {
+
+/// central_gradient for a runtime-sized argument.
+template <class G>
+Eigen::VectorXd central_gradient_n(const G& g, const Eigen::VectorXd& x, double h = 1e-6) {
+  Eigen::VectorXd grad(x.size());
+  for (int i = 0; i < x.size(); ++i) {
+    Eigen::VectorXd xp = x, xm = x;
+    xp[i] += h;
+    xm[i] -= h;
+    grad[i] = (g(xp) - g(xm)) / (2 * h);
+  }
+  return grad;
+}
+
+}  // namespace hexmpc::test

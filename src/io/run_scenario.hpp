@@ -1,0 +1,39 @@
+#pragma once
+// Runs one validated scenario: builds the controller and actuators it names, runs the closed
+// loop, judges the outcome, and writes DIR/trace.csv and DIR/summary.json whole (or not at all).
+#include <atomic>
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "io/scenario.hpp"
+#include "sim/closed_loop.hpp"
+
+namespace hexmpc::io {
+
+struct RunOptions {
+  std::optional<std::filesystem::path> out_dir;  // none: run without writing files
+  bool write_trace = true;                       // overridden off by output.trace = false
+  const std::atomic<bool>* interrupt = nullptr;
+};
+
+struct RunReport {
+  sim::RunRecord record;
+  std::string status;        // summary status: completed, recovered, not_recovered, diverged, ...
+  nlohmann::json summary;
+  std::filesystem::path trace_file, summary_file;
+};
+
+/// The controller a scenario names.
+std::unique_ptr<sim::Controller> make_controller(const Scenario& s);
+
+/// Judges a finished run against the scenario's recovery criteria: a "recovery" JSON object with
+/// each figure, its limit and whether it passed.
+nlohmann::json judge_recovery(const Scenario& s, const sim::RunRecord& r, bool& recovered);
+
+/// Runs it. Throws OutputError if the files cannot be written; numerical failures are statuses.
+RunReport run_scenario(const Scenario& s, const RunOptions& options);
+
+}  // namespace hexmpc::io

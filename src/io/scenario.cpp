@@ -1,0 +1,386 @@
+#include "io/scenario.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "io/json_reader.hpp"
+#include "io/paper_tables.hpp"
+#include "io/schedule_csv.hpp"
+#include "model/errors.hpp"
+
+namespace hexmpc::io {
+
+namespace {
+
+template <std::size_t N>
+void require_non_negative(ObjectReader& r, const std::string& key, const std::array<double, N>& v) {
+  for (std::size_t i = 0; i < N; ++i)
+    if (v[i] < 0) r.fail(key, "expected weights >= 0, element " + std::to_string(i) + " is " + std::to_string(v[i]));
+}
+
+model::AirframeParameters read_airframe(ObjectReader r) {
+  model::AirframeParameters p;
+  p.mass = r.number("mass", p.mass);
+  p.gravity = r.number("gravity", p.gravity);
+  p.arm_length = r.number("arm_length", p.arm_length);
+  p.rotor_coefficient = r.number("rotor_coefficient", p.rotor_coefficient);
+  p.drag_coefficient = r.number("drag_coefficient", p.drag_coefficient);
+  p.u_min = r.number("u_min", p.u_min);
+  p.u_max = r.number("u_max", p.u_max);
+  if (const json* I = r.get("inertia")) {
+    const std::string path = r.child_path("inertia");
+    if (I->is_object()) {
+      ObjectReader ir(*I, r.file(), path);
+      const Mat3 d = p.inertia;
+      const double Ixx = ir.number("Ixx", d(0, 0)), Iyy = ir.number("Iyy", d(1, 1)), Izz = ir.number("Izz", d(2, 2));
+      const double Ixy = ir.number("Ixy", d(0, 1)), Iyz = ir.number("Iyz", d(1, 2)), Izx = ir.number("Izx", d(0, 2));
+      ir.finish();
+      p.inertia << Ixx, Ixy, Izx, Ixy, Iyy, Iyz, Izx, Iyz, Izz;
+    } else if (I->is_array() && I->size() == 3) {
+      for (int i = 0; i < 3; ++i) {
+        const json& row = (*I)[static_cast<std::size_t>(i)];
+        const std::string rp = path + "/" + std::to_string(i);
+        if (!row.is_array() || row.size() != 3) throw InputError(r.file(), rp, "expected 3 numbers, got " + describe(row));
+        for (int k = 0; k < 3; ++k) p.inertia(i, k) = finite_number(row[static_cast<std::size_t>(k)], r.file(), rp + "/" + std::to_string(k));
+      }
+    } else {
+      throw InputError(r.file(), path,
+                       "expected a 3x3 array of numbers or an object {Ixx, Iyy, Izz, Ixy, Iyz, Izx}, got " + describe(*I));
+    }
+  }
+  r.finish();
+  try {
+    model::Airframe check(p);
+  } catch (const ParameterError& e) {
+    throw InputError(r.file(), r.path() + e.field(), e.what());
+  }
+  return p;
+}
+
+FailureSection read_failure(ObjectReader r) {
+  FailureSection f;
+  const json* c = r.get("case");
+  const json* s = r.get("stopped_rotors");
+  if (c && s) r.fail("stopped_rotors", "give either \"case\" or \"stopped_rotors\", not both");
+  if (c) {
+    f.paper_case = static_cast<int>(r.integer("case", 0, 1, 7));
+    f.rotors = model::RotorFailure::paper_case(f.paper_case);
+  } else if (s) {
+    if (!s->is_array()) r.fail("stopped_rotors", "expected a list of rotor numbers 1..6, got " + describe(*s));
+    std::vector<int> rotors;
+    for (std::size_t i = 0; i < s->size(); ++i) {
+      const json& v = (*s)[i];
+      const std::string p = r.child_path("stopped_rotors") + "/" + std::to_string(i);
+      if (!v.is_number_integer() && !v.is_number_unsigned()) throw InputError(r.file(), p, "expected a rotor number 1..6, got " + describe(v));
+      rotors.push_back(v.get<int>());
+    }
+    try {
+      f.rotors = model::RotorFailure::stopped(rotors);
+    } catch (const ParameterError& e) {
+      throw InputError(r.file(), r.child_path("stopped_rotors") + e.field(), e.what());
+    }
+  }
+  f.stopped_thrust = r.choice("stopped_thrust", "zero", {"zero", "u_min"}) == "zero" ? sim::StoppedThrust::zero
+                                                                                    : sim::StoppedThrust::u_min;
+  r.finish();
+  return f;
+}
+
+InitialStateSection read_initial_state(ObjectReader r) {
+  // Sec. 4.2: xi = 0, xi_dot = [1 0 -2], w = [0 2 0], q = [0.697 0 0.717 0].
+  InitialStateSection s;
+  const auto p = r.fixed<3>("position", {0, 0, 0});
+  const auto v = r.fixed<3>("velocity", {1, 0, -2});
+  const auto w = r.fixed<3>("angular_velocity", {0, 2, 0});
+  const bool has_q = r.has("quaternion"), has_e = r.has("euler_angles");
+  if (has_q && has_e) r.fail("euler_angles", "give either \"quaternion\" or \"euler_angles\", not both");
+  Vec4 q;
+  if (has_e) {
+    const auto e = r.fixed<3>("euler_angles", {0, 0, 0});
+    r.get("quaternion");
+    q = model::euler_to_quaternion(Vec3(e[0], e[1], e[2]));
+  } else {
+    r.get("euler_angles");
+    const auto qa = r.fixed<4>("quaternion", {0.697, 0, 0.717, 0});
+    q = Vec4(qa[0], qa[1], qa[2], qa[3]);
+  }
+  s.given_quaternion_norm = q.norm();
+  if (!(s.given_quaternion_norm > 1e-6)) r.fail("quaternion", "expected a non-zero quaternion");
+  s.quaternion_normalised = std::abs(s.given_quaternion_norm - 1.0) > 1e-15;
+  q /= s.given_quaternion_norm;  // Eq. (5) is a rotation only for |q| = 1 (paper-notes.md)
+  s.x << p[0], p[1], p[2], v[0], v[1], v[2], w[0], w[1], w[2], q[0], q[1], q[2], q[3];
+  r.finish();
+  return s;
+}
+
+ControllerSection read_controller(ObjectReader r, const model::AirframeParameters& a, const FailureSection& f,
+                                  const std::filesystem::path& base_dir) {
+  ControllerSection c;
+  c.type = r.choice("type", "open_loop", {"open_loop"});
+  c.dt = r.positive("dt", c.dt);
+  if (c.type == "open_loop") {
+    const bool has_t = r.has("thrusts"), has_s = r.has("schedule");
+    if (has_t && has_s) r.fail("schedule", "give either \"thrusts\" or \"schedule\", not both");
+    if (has_s) {
+      r.get("thrusts");
+      const std::filesystem::path file = base_dir / r.string("schedule", "");
+      c.open_loop.schedule_file = file.string();
+      c.open_loop.schedule = read_thrust_schedule(file);
+    } else {
+      r.get("schedule");
+      const double hover = a.mass * a.gravity / f.rotors.working_count();
+      std::vector<double> d(6);
+      for (int i = 0; i < 6; ++i) d[static_cast<std::size_t>(i)] = f.rotors.is_working(i + 1) ? hover : 0.0;
+      const auto u = r.numbers("thrusts", 6, d);
+      c.open_loop.thrusts = Thrusts(Eigen::Map<const Thrusts>(u.data()));
+    }
+  } else {
+    CgmresSection& g = c.cgmres;
+    g.model = r.choice("model", g.model, {"quaternion", "euler"});
+    g.N = static_cast<int>(r.integer("N", g.N, 1, 100000));
+    g.T_f = r.positive("T_f", g.T_f);
+    g.alpha = r.positive("alpha", g.alpha);
+    g.zeta = r.positive("zeta", g.zeta);
+    g.kmax = static_cast<int>(r.integer("kmax", g.kmax, 1, 1000000));
+    const long dim = 3L * g.N * f.rotors.working_count();
+    if (g.kmax > dim) r.fail("kmax", "expected kmax <= dim U = " + std::to_string(dim) + ", got " + std::to_string(g.kmax));
+    g.fd_step = r.positive("fd_step", g.fd_step);
+    g.newton_tolerance = r.positive("newton_tolerance", g.newton_tolerance);
+    g.newton_max_iterations = static_cast<int>(r.integer("newton_max_iterations", g.newton_max_iterations, 1, 100000));
+    g.residual_limit = r.positive("residual_limit", g.residual_limit);
+  }
+  r.finish();
+  return c;
+}
+
+CostSection read_cost(ObjectReader r, const model::AirframeParameters& a, const FailureSection& f) {
+  CostSection c;
+  PaperCaseDesign d;
+  if (f.paper_case > 0 || f.rotors.working_count() == 6) {
+    d = paper_case_design(f.paper_case, a.mass, a.gravity);
+  } else {
+    // Any other rotor set: Table 2's case 1 row, unit input weights, mg shared by the working rotors.
+    d = paper_case_design(1, a.mass, a.gravity);
+    const double share = a.mass * a.gravity / f.rotors.working_count();
+    for (int i = 0; i < 6; ++i) {
+      const bool w = f.rotors.is_working(i + 1);
+      d.input_weights[static_cast<std::size_t>(i)] = w ? 1.0 : 0.0;
+      d.dummy_weights[static_cast<std::size_t>(i)] = w ? 0.01 : 0.0;
+      d.input_reference[static_cast<std::size_t>(i)] = w ? share : 0.0;
+    }
+  }
+  c.state_weights = r.fixed<13>("state_weights", d.state_weights);
+  require_non_negative(r, "state_weights", c.state_weights);
+  c.terminal_state_weights = r.fixed<13>("terminal_state_weights", c.state_weights);
+  require_non_negative(r, "terminal_state_weights", c.terminal_state_weights);
+  c.input_weights = r.fixed<6>("input_weights", d.input_weights);
+  require_non_negative(r, "input_weights", c.input_weights);
+  c.dummy_weights = r.fixed<6>("dummy_weights", d.dummy_weights);
+  require_non_negative(r, "dummy_weights", c.dummy_weights);
+  c.state_reference = r.fixed<9>("state_reference", {});
+  c.quaternion_reference = r.fixed<4>("quaternion_reference", {1, 0, 0, 0});
+  const Vec4 qr(c.quaternion_reference.data());
+  if (std::abs(qr.norm() - 1.0) > 1e-9) r.fail("quaternion_reference", "expected a unit quaternion, norm is " + std::to_string(qr.norm()));
+  c.input_reference = r.fixed<6>("input_reference", d.input_reference);
+
+  // Eq. (22). Default: the paper's -11.2 rad/s for case 4; the Appendix B solution for 6 and 7.
+  YawRateReference& y = c.yaw_rate;
+  y.enabled = d.spinning && f.paper_case > 0;
+  y.from_equilibrium = y.enabled && f.paper_case != 4;
+  y.w3bar = f.paper_case == 4 ? kPaperCase4YawRate : 0.0;
+  if (const json* v = r.get("yaw_rate_reference")) {
+    const std::string path = r.child_path("yaw_rate_reference");
+    if (v->is_null()) {
+      y.enabled = false;
+    } else {
+      ObjectReader yr(*v, r.file(), path);
+      y.enabled = true;
+      if (const json* w = yr.get("w3bar")) {
+        if (w->is_string() && w->get<std::string>() == "equilibrium") {
+          y.from_equilibrium = true;
+        } else if (w->is_number()) {
+          y.from_equilibrium = false;
+          y.w3bar = finite_number(*w, r.file(), path + "/w3bar");
+        } else {
+          throw InputError(r.file(), path + "/w3bar", "expected a number [rad/s] or \"equilibrium\", got " + describe(*w));
+        }
+      } else if (!d.spinning) {
+        throw InputError(r.file(), path + "/w3bar", "missing: give a number [rad/s] or \"equilibrium\"");
+      }
+      y.t_mid = yr.number("t_mid", y.t_mid);
+      yr.finish();
+    }
+  }
+  r.finish();
+  return c;
+}
+
+sim::ClosedLoopSettings read_simulation(ObjectReader r, RecoveryCriteria& rec) {
+  sim::ClosedLoopSettings s;
+  s.duration = r.positive("duration", s.duration);
+  ObjectReader ir = r.object("integrator");
+  s.integrator.method = ir.choice("method", "adams", {"adams", "bdf"}) == "adams" ? sim::IntegratorMethod::adams
+                                                                                 : sim::IntegratorMethod::bdf;
+  s.integrator.rtol = ir.positive("rtol", s.integrator.rtol);
+  s.integrator.atol = ir.positive("atol", s.integrator.atol);
+  s.integrator.max_steps = ir.integer("max_steps", s.integrator.max_steps, 1, 1000000000L);
+  ir.finish();
+  ObjectReader rr = r.object("recovery");
+  const bool window_given = rr.has("window");
+  rec.window = rr.positive("window", std::min(rec.window, s.duration));
+  rec.max_horizontal_error = rr.positive("max_horizontal_error", rec.max_horizontal_error);
+  rec.max_vertical_error = rr.positive("max_vertical_error", rec.max_vertical_error);
+  rec.max_tilt_deg = rr.positive("max_tilt_deg", rec.max_tilt_deg);
+  rec.max_mean_drift = rr.positive("max_mean_drift", rec.max_mean_drift);
+  rec.thrust_bound_tolerance = rr.non_negative("thrust_bound_tolerance", rec.thrust_bound_tolerance);
+  rec.t_settle = rr.non_negative("t_settle", rec.t_settle);
+  rr.finish();
+  if (window_given && rec.window > s.duration) rr.fail("window", "expected a window no longer than the duration");
+  r.finish();
+  return s;
+}
+
+RecoveryCriteria default_recovery(int paper_case) {
+  RecoveryCriteria c;  // issue 4's thresholds by case
+  if (paper_case >= 3) c.max_tilt_deg = 30.0;
+  if (paper_case == 3 || paper_case == 5) c.max_vertical_error = 1.0;
+  if (paper_case == 4 || paper_case == 6 || paper_case == 7) c.max_vertical_error = 3.0;
+  return c;
+}
+
+template <std::size_t N>
+json arr(const std::array<double, N>& a) {
+  json out = json::array();
+  for (double v : a) out.push_back(v);
+  return out;
+}
+
+json resolved_json(const Scenario& s) {
+  json j;
+  j["name"] = s.name;
+  if (!s.description.empty()) j["description"] = s.description;
+  const auto& a = s.airframe;
+  json I = json::array();
+  for (int i = 0; i < 3; ++i) I.push_back({a.inertia(i, 0), a.inertia(i, 1), a.inertia(i, 2)});
+  j["airframe"] = {{"mass", a.mass}, {"gravity", a.gravity}, {"arm_length", a.arm_length},
+                   {"rotor_coefficient", a.rotor_coefficient}, {"drag_coefficient", a.drag_coefficient},
+                   {"u_min", a.u_min}, {"u_max", a.u_max}, {"inertia", I}};
+  j["failure"] = {{"stopped_rotors", s.failure.rotors.stopped_rotors()},
+                  {"working_rotors", s.failure.rotors.working_rotors()},
+                  {"stopped_thrust", s.failure.stopped_thrust == sim::StoppedThrust::zero ? "zero" : "u_min"}};
+  if (s.failure.paper_case) j["failure"]["case"] = s.failure.paper_case;
+  const auto& x = s.initial_state.x;
+  j["initial_state"] = {{"position", {x[0], x[1], x[2]}}, {"velocity", {x[3], x[4], x[5]}},
+                        {"angular_velocity", {x[6], x[7], x[8]}}, {"quaternion", {x[9], x[10], x[11], x[12]}},
+                        {"given_quaternion_norm", s.initial_state.given_quaternion_norm},
+                        {"quaternion_normalised", s.initial_state.quaternion_normalised}};
+  const auto& c = s.controller;
+  j["controller"] = {{"type", c.type}, {"dt", c.dt}};
+  if (c.type == "open_loop") {
+    if (c.open_loop.thrusts) j["controller"]["thrusts"] = std::vector<double>(c.open_loop.thrusts->data(), c.open_loop.thrusts->data() + 6);
+    if (c.open_loop.schedule_file) {
+      j["controller"]["schedule"] = *c.open_loop.schedule_file;
+      j["controller"]["schedule_rows"] = c.open_loop.schedule.t.size();
+    }
+  } else {
+    const auto& g = c.cgmres;
+    j["controller"].update({{"model", g.model}, {"N", g.N}, {"T_f", g.T_f}, {"alpha", g.alpha}, {"zeta", g.zeta},
+                            {"kmax", g.kmax}, {"fd_step", g.fd_step}, {"newton_tolerance", g.newton_tolerance},
+                            {"newton_max_iterations", g.newton_max_iterations}, {"residual_limit", g.residual_limit}});
+  }
+  const auto& k = s.cost;
+  j["cost"] = {{"state_weights", arr(k.state_weights)}, {"terminal_state_weights", arr(k.terminal_state_weights)},
+               {"input_weights", arr(k.input_weights)}, {"dummy_weights", arr(k.dummy_weights)},
+               {"state_reference", arr(k.state_reference)}, {"quaternion_reference", arr(k.quaternion_reference)},
+               {"input_reference", arr(k.input_reference)}};
+  if (k.yaw_rate.enabled) {
+    j["cost"]["yaw_rate_reference"] = {{"t_mid", k.yaw_rate.t_mid}};
+    if (k.yaw_rate.from_equilibrium) j["cost"]["yaw_rate_reference"]["w3bar"] = "equilibrium";
+    else j["cost"]["yaw_rate_reference"]["w3bar"] = k.yaw_rate.w3bar;
+  } else {
+    j["cost"]["yaw_rate_reference"] = nullptr;
+  }
+  const auto& m = s.simulation;
+  j["simulation"] = {{"duration", m.duration},
+                     {"integrator", {{"method", m.integrator.method == sim::IntegratorMethod::adams ? "adams" : "bdf"},
+                                     {"rtol", m.integrator.rtol}, {"atol", m.integrator.atol},
+                                     {"max_steps", m.integrator.max_steps}}},
+                     {"recovery", {{"window", s.recovery.window}, {"max_horizontal_error", s.recovery.max_horizontal_error},
+                                   {"max_vertical_error", s.recovery.max_vertical_error},
+                                   {"max_tilt_deg", s.recovery.max_tilt_deg}, {"max_mean_drift", s.recovery.max_mean_drift},
+                                   {"thrust_bound_tolerance", s.recovery.thrust_bound_tolerance},
+                                   {"t_settle", s.recovery.t_settle}}}};
+  j["output"] = {{"trace", s.output.trace}, {"trace_every", s.output.trace_every}};
+  return j;
+}
+
+}  // namespace
+
+Scenario parse_scenario(const json& doc, const std::string& file, const std::filesystem::path& base_dir) {
+  ObjectReader top(doc, file, "");
+  Scenario s;
+  s.source = file;
+  s.name = top.string("name", std::filesystem::path(file).stem().string());
+  s.description = top.string("description", "");
+  s.airframe = read_airframe(top.object("airframe"));
+  s.failure = read_failure(top.object("failure"));
+  s.initial_state = read_initial_state(top.object("initial_state"));
+  s.controller = read_controller(top.object("controller"), s.airframe, s.failure, base_dir);
+  s.cost = read_cost(top.object("cost"), s.airframe, s.failure);
+  s.recovery = default_recovery(s.failure.paper_case);
+  s.simulation = read_simulation(top.object("simulation"), s.recovery);
+  s.simulation.dt = s.controller.dt;
+  if (s.controller.dt > s.simulation.duration) {
+    throw InputError(file, "/controller/dt", "expected a sample period no longer than the duration");
+  }
+  ObjectReader out = top.object("output");
+  s.output.trace = out.boolean("trace", true);
+  s.output.trace_every = static_cast<int>(out.integer("trace_every", 1, 1, 1000000000L));
+  out.finish();
+  top.finish();
+  s.resolved = resolved_json(s);
+  return s;
+}
+
+void apply_override(json& doc, const std::string& assignment, const std::string& file) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || assignment.empty() || assignment[0] != '/') {
+    throw InputError(file, "", "--set expects /json/pointer=VALUE, got \"" + assignment + "\"");
+  }
+  const std::string pointer = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+  json value;
+  try {
+    value = parse_json_strict(text, "--set " + pointer);
+  } catch (const InputError&) {
+    value = text;  // not JSON: a plain string, e.g. --set /controller/model=euler
+  }
+  try {
+    const json::json_pointer ptr(pointer);
+    if (!ptr.parent_pointer().empty() && !doc.contains(ptr.parent_pointer())) {
+      // Create missing parent objects, as in "--set /cost/yaw_rate_reference/w3bar=-8".
+      doc[ptr.parent_pointer()] = json::object();
+    }
+    const json& parent = ptr.parent_pointer().empty() ? doc : doc.at(ptr.parent_pointer());
+    if (parent.is_array()) {
+      const std::string last = ptr.back();
+      const bool index = !last.empty() && last.find_first_not_of("0123456789") == std::string::npos;
+      if (!index || std::stoul(last) >= parent.size()) {
+        throw InputError(file, pointer, "--set: index out of range of an array of " + std::to_string(parent.size()));
+      }
+    } else if (!parent.is_object()) {
+      throw InputError(file, pointer, "--set: the parent is " + describe(parent) + ", not an object or array");
+    }
+    doc[ptr] = value;
+  } catch (const json::exception& e) {
+    throw InputError(file, pointer, std::string("--set: invalid JSON pointer (") + e.what() + ")");
+  }
+}
+
+Scenario load_scenario(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+  json doc = read_json_file(file);
+  for (const auto& o : overrides) apply_override(doc, o, file.string());
+  return parse_scenario(doc, file.string(), file.parent_path());
+}
+
+}  // namespace hexmpc::io

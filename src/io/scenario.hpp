@@ -1,0 +1,117 @@
+#pragma once
+// A scenario file, strictly validated into typed, immutable settings. Defaults are the paper's:
+// Table 4 for the airframe, Tables 1-3 for the cost of a named failure case, Table 5 for the
+// solver, Sec. 4.2 for the initial state.
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "model/airframe.hpp"
+#include "model/rotors.hpp"
+#include "sim/closed_loop.hpp"
+#include "sim/open_loop.hpp"
+
+namespace hexmpc::io {
+
+struct FailureSection {
+  int paper_case = 0;  // 1..7 when named by "case", else 0
+  model::RotorFailure rotors;
+  sim::StoppedThrust stopped_thrust = sim::StoppedThrust::zero;
+};
+
+struct InitialStateSection {
+  sim::Controller::State x;  // quaternion normalised
+  double given_quaternion_norm = 1.0;
+  bool quaternion_normalised = false;  // true when the file's quaternion was not of unit norm
+};
+
+struct OpenLoopSection {
+  std::optional<Thrusts> thrusts;            // constant thrusts
+  std::optional<std::string> schedule_file;  // resolved path of a t,u1..u6 CSV
+  sim::ThrustSchedule schedule;
+};
+
+struct CgmresSection {
+  std::string model = "quaternion";  // "quaternion" | "euler"
+  int N = 50;                        // grids on the horizon (Table 5)
+  double T_f = 1.0;                  // final horizon length [s] (16)
+  double alpha = 0.5;                // horizon growth rate (16)
+  double zeta = 1000.0;              // stabilisation of the continuation (14)
+  int kmax = 5;                      // GMRES iterations
+  double fd_step = 1e-8;             // forward-difference step of the continuation products
+  double newton_tolerance = 1e-10;   // ||(17)|| at t = 0
+  int newton_max_iterations = 50;
+  double residual_limit = 1e3;       // ||F|| above this ends the run as diverged
+};
+
+struct ControllerSection {
+  std::string type = "open_loop";  // "open_loop" | "cgmres"
+  double dt = 1e-3;                // control sample period [s]
+  OpenLoopSection open_loop;
+  CgmresSection cgmres;
+};
+
+struct YawRateReference {
+  bool enabled = false;
+  bool from_equilibrium = false;  // "equilibrium": computed at start-up by the Appendix B solver
+  double w3bar = 0.0;             // final value of Eq. (22) [rad/s]
+  double t_mid = 2.0;             // the sigmoid's midpoint in Eq. (22) [s]
+};
+
+struct CostSection {
+  std::array<double, 13> state_weights{};           // s1..s13 of (21), Table 2
+  std::array<double, 13> terminal_state_weights{};  // default: the stage weights
+  std::array<double, 6> input_weights{};            // r_i, Table 3
+  std::array<double, 6> dummy_weights{};            // r'_i, Table 3
+  std::array<double, 9> state_reference{};          // x_ref1..9
+  std::array<double, 4> quaternion_reference{1, 0, 0, 0};
+  std::array<double, 6> input_reference{};          // u_ref, Table 1
+  YawRateReference yaw_rate;
+};
+
+struct RecoveryCriteria {
+  double window = 2.0;                // judged over the last `window` seconds
+  double max_horizontal_error = 0.3;  // [m]
+  double max_vertical_error = 0.3;    // [m]
+  double max_tilt_deg = 15.0;         // body z from vertical
+  double max_mean_drift = 0.1;        // [m/s]
+  double thrust_bound_tolerance = 0.05;  // commanded thrusts within bounds to this after t_settle [N]
+  double t_settle = 1.0;              // [s]
+};
+
+struct OutputSection {
+  bool trace = true;
+  int trace_every = 1;  // write every k-th sample (the last sample is always written)
+};
+
+struct Scenario {
+  std::string source;  // the file it came from
+  std::string name;
+  std::string description;
+  model::AirframeParameters airframe;
+  FailureSection failure;
+  InitialStateSection initial_state;
+  ControllerSection controller;
+  CostSection cost;
+  sim::ClosedLoopSettings simulation;
+  RecoveryCriteria recovery;
+  OutputSection output;
+  nlohmann::json resolved;  // every resolved value, echoed in the summary
+};
+
+/// Loads and validates a scenario file after applying `--set /json/pointer=VALUE` overrides.
+/// Throws InputError naming the file, the JSON path and what was expected.
+Scenario load_scenario(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
+
+/// Validates an already parsed document; relative paths inside it resolve against `base_dir`.
+Scenario parse_scenario(const nlohmann::json& doc, const std::string& file, const std::filesystem::path& base_dir);
+
+/// Applies one "--set /json/pointer=VALUE" override; VALUE is JSON, or a plain string when it
+/// does not parse as JSON.
+void apply_override(nlohmann::json& doc, const std::string& assignment, const std::string& file);
+
+}  // namespace hexmpc::io

@@ -1,0 +1,33 @@
+#include "io/system_info.hpp"
+
+#include <fstream>
+#include <thread>
+
+namespace hexmpc::io {
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) return line.substr(line.find_first_not_of(' ', colon + 1));
+    }
+  }
+  return "unknown";
+}
+
+nlohmann::json software_and_machine() {
+  return {{"hexmpc_version", HEXMPC_VERSION},
+          {"build_type", HEXMPC_BUILD_TYPE},
+          {"compiler", HEXMPC_COMPILER},
+#ifdef NDEBUG
+          {"assertions", false},
+#else
+          {"assertions", true},
+#endif
+          {"cpu_model", cpu_model()},
+          {"hardware_threads", std::thread::hardware_concurrency()}};
+}
+
+}  // namespace hexmpc::io

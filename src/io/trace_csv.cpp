@@ -1,0 +1,48 @@
+#include "io/trace_csv.hpp"
+
+#include <charconv>
+
+namespace hexmpc::io {
+
+void append_number(std::string& out, double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+CsvTrace::CsvTrace(const std::filesystem::path& file, int every) : file_(file), every_(every < 1 ? 1 : every) {}
+
+void CsvTrace::begin(const std::vector<std::string>& columns) {
+  std::string h;
+  for (std::size_t i = 0; i < columns.size(); ++i) h += (i ? "," : "") + columns[i];
+  file_.stream() << h << '\n';
+}
+
+void CsvTrace::write(const double* values, std::size_t count) {
+  line_.clear();
+  for (std::size_t i = 0; i < count; ++i) {
+    if (i) line_.push_back(',');
+    append_number(line_, values[i]);
+  }
+  line_.push_back('\n');
+  file_.stream() << line_;
+  ++rows_written_;
+}
+
+void CsvTrace::row(const double* values, std::size_t count) {
+  if (seen_++ % every_ == 0) {
+    write(values, count);
+    last_written_ = true;
+  } else {
+    last_.assign(values, values + count);
+    last_written_ = false;
+  }
+}
+
+void CsvTrace::commit() {
+  if (!last_written_) write(last_.data(), last_.size());
+  last_written_ = true;
+  file_.commit();
+}
+
+}  // namespace hexmpc::io

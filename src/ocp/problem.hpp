@@ -1,0 +1,178 @@
+#pragma once
+// The optimal control problem (9) for one model: performance index (21), Hamiltonian (11) and
+// its derivatives, the thrust constraints (19), all analytic, on the working-rotor layout.
+// Fixed sizes or fixed capacity throughout: no heap allocation per evaluation.
+#include <algorithm>
+#include <cmath>
+
+#include "model/rotors.hpp"
+#include "model/types.hpp"
+#include "ocp/cost_weights.hpp"
+#include "ocp/decision_layout.hpp"
+#include "ocp/euler_state_cost.hpp"
+#include "ocp/quaternion_state_cost.hpp"
+#include "ocp/state_cost.hpp"
+#include "ocp/thrust_bounds.hpp"
+
+namespace hexmpc::ocp {
+
+using model::ModelStatus;
+
+/// Problem<Model>: the model interface (nx, State, f, f_x_transpose, f_u_transpose) plus the cost
+/// policy StateCost<Model>. The derivatives of the constraint block assume, as (8) is, that f is
+/// affine in the thrusts (f_u independent of u); only the Newton start-up (17) uses that.
+template <class Model>
+class Problem {
+ public:
+  using ModelType = Model;
+  static constexpr int nx = Model::nx;
+  using State = typename Model::State;
+  using Parameter = StageReference;
+
+  /// Validates weights and references (ParameterError). Rotors stopped by `failure` leave U.
+  Problem(const Model& model, const ThrustBounds& bounds, const model::RotorFailure& failure,
+          const CostWeights& weights, const References& references)
+      : model_(model),
+        bounds_(bounds),
+        layout_(failure),
+        weights_((validate(weights), weights)),
+        references_((validate(references), references)),
+        stage_state_cost_(weights.state, references),
+        terminal_state_cost_(weights.terminal(), references) {
+    for (int j = 0; j < layout_.working_count(); ++j) {
+      const int r = layout_.rotor_index(j);
+      r_[j] = weights.input[r];
+      r_dummy_[j] = weights.dummy[r];
+      u_ref_[j] = references.u_ref[r];
+    }
+  }
+
+  const Model& model() const { return model_; }
+  const ThrustBounds& thrust_bounds() const { return bounds_; }
+  const DecisionLayout& layout() const { return layout_; }
+  const CostWeights& weights() const { return weights_; }
+  const References& references() const { return references_; }
+  int working_count() const { return layout_.working_count(); }
+  int stage_dimension() const { return layout_.stage_dimension(); }
+
+  /// p(tau) of (10): the references at time tau (x_ref9 by (22) when enabled).
+  Parameter parameter(double tau) const { return references_.at(tau); }
+
+  /// x_dot = f(x, u) (8) with the stage's working thrusts, stopped rotors 0.
+  ModelStatus dynamics(const State& x, const ConstStageRef& stage, State& dx) const {
+    return model_.f(x, layout_.thrusts(stage), dx);
+  }
+
+  /// L of (21): state terms + sum r_i (u_i - u_ref_i)^2 - sum r'_i u'_i over working rotors.
+  double stage_cost(const State& x, const ConstStageRef& stage, const Parameter& p) const {
+    double cost = stage_state_cost_.value(x, p);
+    const int nw = working_count();
+    for (int j = 0; j < nw; ++j) {
+      const double e = stage[j] - u_ref_[j];
+      cost += r_[j] * e * e - r_dummy_[j] * stage[nw + j];
+    }
+    return cost;
+  }
+
+  /// phi of (21): the state terms with the terminal weights.
+  double terminal_cost(const State& x, const Parameter& p) const { return terminal_state_cost_.value(x, p); }
+
+  /// phi_x^T, the terminal costate (12c).
+  void terminal_cost_x(const State& x, const Parameter& p, State& out) const {
+    terminal_state_cost_.gradient(x, p, out);
+  }
+
+  /// C of (19) for the working rotors: out has nw entries.
+  void constraints(const ConstStageRef& stage, StageRef out) const {
+    const int nw = working_count();
+    for (int j = 0; j < nw; ++j) out[j] = bounds_.constraint(stage[j], stage[nw + j]);
+  }
+
+  /// dC/d[u_w, u'_w] (19): nw x 2nw, diagonal in each block.
+  void constraints_u(const ConstStageRef& stage, StageMatrix& out) const {
+    const int nw = working_count();
+    out.setZero(nw, 2 * nw);
+    for (int j = 0; j < nw; ++j) {
+      out(j, j) = bounds_.constraint_u(stage[j]);
+      out(j, nw + j) = bounds_.constraint_dummy(stage[nw + j]);
+    }
+  }
+
+  /// H_x^T of (11) (12b) = L_x + (f_x)^T lambda; C does not depend on x.
+  ModelStatus hamiltonian_x(const State& x, const State& lambda, const ConstStageRef& stage, const Parameter& p,
+                            State& out) const {
+    const ModelStatus s = model_.f_x_transpose(x, layout_.thrusts(stage), lambda, out);
+    State l_x;
+    stage_state_cost_.gradient(x, p, l_x);
+    out += l_x;
+    return s;
+  }
+
+  /// H_u^T of (11) (12d) with respect to [u_w, u'_w]: out has 2nw entries,
+  ///   dH/du_j  = 2 r_j (u_j - u_ref_j) + ((f_u)^T lambda)_j + 2 mu_j (u_j - c),
+  ///   dH/du'_j = -r'_j + 2 mu_j u'_j.
+  ModelStatus hamiltonian_u(const State& x, const State& lambda, const ConstStageRef& stage, const Parameter& /*p*/,
+                            StageRef out) const {
+    Thrusts fu;
+    const ModelStatus s = model_.f_u_transpose(x, layout_.thrusts(stage), lambda, fu);
+    const int nw = working_count();
+    for (int j = 0; j < nw; ++j) {
+      const double u = stage[j], ud = stage[nw + j], mu = stage[2 * nw + j];
+      out[j] = 2.0 * r_[j] * (u - u_ref_[j]) + fu[layout_.rotor_index(j)] + mu * bounds_.constraint_u(u);
+      out[nw + j] = -r_dummy_[j] + mu * bounds_.constraint_dummy(ud);
+    }
+    return s;
+  }
+
+  /// One stage block of F (13): [H_u^T (2nw); C (nw)] at (x_i, lambda_{i+1}, u_i, mu_i).
+  ModelStatus optimality_stage(const State& x, const State& lambda_next, const ConstStageRef& stage,
+                               const Parameter& p, StageRef out) const {
+    const int nw = working_count();
+    const ModelStatus s = hamiltonian_u(x, lambda_next, stage, p, out.head(2 * nw));
+    constraints(stage, out.segment(2 * nw, nw));
+    return s;
+  }
+
+  /// d(stage block of F)/d(stage) for fixed x and lambda_next (exact when f is affine in u).
+  /// Per rotor the 3x3 block [[2r+2mu, 0, 2(u-c)], [0, 2mu, 2u'], [2(u-c), 2u', 0]].
+  void optimality_stage_jacobian(const ConstStageRef& stage, StageMatrix& out) const {
+    const int nw = working_count();
+    out.setZero(3 * nw, 3 * nw);
+    for (int j = 0; j < nw; ++j) {
+      const double u = stage[j], ud = stage[nw + j], mu = stage[2 * nw + j];
+      const int iu = j, id = nw + j, im = 2 * nw + j;
+      out(iu, iu) = 2.0 * r_[j] + 2.0 * mu;
+      out(iu, im) = out(im, iu) = bounds_.constraint_u(u);
+      out(id, id) = 2.0 * mu;
+      out(id, im) = out(im, id) = bounds_.constraint_dummy(ud);
+    }
+  }
+
+  /// Start of the Newton solve (17): u_ref moved into the inner 90% of the bounds, u' > 0 on the
+  /// circle (19), mu from dH/du' = 0.
+  StageVector initial_stage_guess() const {
+    const int nw = working_count();
+    StageVector g(3 * nw);
+    const double c = bounds_.center(), rho = bounds_.radius();
+    for (int j = 0; j < nw; ++j) {
+      const double d = std::clamp(u_ref_[j] - c, -0.9 * rho, 0.9 * rho);
+      g[j] = c + d;
+      g[nw + j] = std::sqrt(rho * rho - d * d);
+      g[2 * nw + j] = r_dummy_[j] / (2.0 * g[nw + j]);
+    }
+    return g;
+  }
+
+ private:
+  Model model_;
+  ThrustBounds bounds_;
+  DecisionLayout layout_;
+  CostWeights weights_;
+  References references_;
+  StateCost<Model> stage_state_cost_;
+  StateCost<Model> terminal_state_cost_;
+  // Input weights and references gathered per working rotor.
+  Thrusts r_ = Thrusts::Zero(), r_dummy_ = Thrusts::Zero(), u_ref_ = Thrusts::Zero();
+};
+
+}  // namespace hexmpc::ocp

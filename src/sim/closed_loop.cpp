@@ -1,0 +1,107 @@
+#include "sim/closed_loop.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace hexmpc::sim {
+
+const char* to_string(RunStatus s) {
+  switch (s) {
+    case RunStatus::completed: return "completed";
+    case RunStatus::diverged: return "diverged";
+    case RunStatus::singular: return "singular";
+    case RunStatus::integrator_failed: return "integrator_failed";
+    case RunStatus::interrupted: return "interrupted";
+  }
+  return "unknown";
+}
+
+std::vector<std::string> trace_columns(const Controller& controller) {
+  std::vector<std::string> c{"t",  "x",  "y",  "z",  "vx", "vy",   "vz",    "wx",  "wy",
+                             "wz", "q0", "q1", "q2", "q3", "roll", "pitch", "yaw"};
+  for (int i = 1; i <= kRotorCount; ++i) c.push_back("u" + std::to_string(i));
+  for (int i = 1; i <= kRotorCount; ++i) c.push_back("u" + std::to_string(i) + "_cmd");
+  for (auto& e : controller.extra_columns()) c.push_back(e);
+  return c;
+}
+
+namespace {
+
+std::string first_non_finite(const Thrusts& u) {
+  for (int i = 0; i < kRotorCount; ++i)
+    if (!std::isfinite(u[i])) return "u" + std::to_string(i + 1) + "_cmd";
+  return {};
+}
+
+}  // namespace
+
+RunRecord run_closed_loop(const model::Airframe& airframe, Actuators& actuators, Controller& controller,
+                          const Controller::State& x0, const ClosedLoopSettings& s,
+                          const FlightMetrics::Reference& reference, TraceSink* trace,
+                          const std::atomic<bool>* interrupt) {
+  RunRecord rec;
+  rec.final_state = x0;
+  rec.metrics.reset(reference, s.duration);
+  const auto columns = trace_columns(controller);
+  std::vector<double> row(columns.size());
+  if (trace) trace->begin(columns);
+
+  CvodePlant plant(airframe, s.integrator, 0.0, x0);
+  // Sample times are k * dt (not accumulated sums) so the grid does not drift.
+  const long samples = static_cast<long>(std::llround(s.duration / s.dt));
+  Controller::State x = x0;
+  for (long k = 0; k <= samples; ++k) {
+    const double t = (k == samples) ? s.duration : static_cast<double>(k) * s.dt;
+    rec.metrics.add(t, x);
+    const ControlOutput cmd = controller.control(t, x);
+    const Thrusts applied = actuators.apply(t, cmd.thrusts);
+
+    if (trace) {
+      std::size_t j = 0;
+      row[j++] = t;
+      for (int i = 0; i < 13; ++i) row[j++] = x[i];
+      const Vec3 eta = model::quaternion_to_euler(x.segment<4>(9));
+      for (int i = 0; i < 3; ++i) row[j++] = eta[i];
+      for (int i = 0; i < kRotorCount; ++i) row[j++] = applied[i];
+      for (int i = 0; i < kRotorCount; ++i) row[j++] = cmd.thrusts[i];
+      controller.extra_values(row.data() + j);
+      trace->row(row.data(), row.size());
+    }
+
+    rec.outcome.t = t;
+    rec.outcome.step = k;
+    if (cmd.status != ControllerStatus::ok) {
+      rec.outcome.status = cmd.status == ControllerStatus::singular ? RunStatus::singular : RunStatus::diverged;
+      rec.outcome.message = cmd.message;
+      break;
+    }
+    if (const auto bad = first_non_finite(cmd.thrusts); !bad.empty()) {
+      rec.outcome.status = RunStatus::diverged;
+      rec.outcome.message = "controller " + controller.name() + " commanded a non-finite thrust (" + bad + ")";
+      break;
+    }
+    if (k == samples) break;
+    if (interrupt && interrupt->load()) {
+      rec.outcome.status = RunStatus::interrupted;
+      rec.outcome.message = "interrupted by a signal";
+      break;
+    }
+    const double t_next = (k + 1 == samples) ? s.duration : static_cast<double>(k + 1) * s.dt;
+    try {
+      plant.advance(t_next, applied);
+    } catch (const IntegratorError& e) {
+      rec.outcome.status = RunStatus::integrator_failed;
+      rec.outcome.message = e.what();
+      break;
+    }
+    x = plant.state();
+    rec.samples = k + 1;
+  }
+  rec.final_state = x;
+  rec.plant_steps = plant.steps();
+  rec.plant_reinits = plant.reinitialisations();
+  rec.saturation = actuators.saturation();
+  return rec;
+}
+
+}  // namespace hexmpc::sim

@@ -1,0 +1,64 @@
+#pragma once
+// The closed loop of Algorithm 1 seen from outside the controller: every sample, measure the
+// state, ask the controller for thrusts, apply them through the actuators, integrate the plant
+// over the sample with the thrusts held, and log the row.
+#include <atomic>
+#include <string>
+#include <vector>
+
+#include "sim/actuators.hpp"
+#include "sim/controller.hpp"
+#include "sim/metrics.hpp"
+#include "sim/plant.hpp"
+
+namespace hexmpc::sim {
+
+struct ClosedLoopSettings {
+  double duration = 20.0;  // [s]
+  double dt = 1e-3;        // control sample period [s]
+  IntegratorSettings integrator;
+};
+
+enum class RunStatus { completed, diverged, singular, integrator_failed, interrupted };
+const char* to_string(RunStatus s);
+
+struct RunOutcome {
+  RunStatus status = RunStatus::completed;
+  double t = 0.0;     // time the run ended
+  long step = 0;      // sample index the run ended at
+  std::string message;
+};
+
+/// Receives the trace: the column names once, then one row per sample.
+class TraceSink {
+ public:
+  virtual ~TraceSink() = default;
+  virtual void begin(const std::vector<std::string>& columns) = 0;
+  virtual void row(const double* values, std::size_t count) = 0;
+};
+
+struct RunRecord {
+  RunOutcome outcome;
+  Controller::State final_state;
+  long samples = 0;           // control samples completed
+  long plant_steps = 0;       // CVODE internal steps
+  long plant_reinits = 0;     // restarts at input jumps
+  SaturationStats saturation;
+  FlightMetrics metrics;
+};
+
+/// The fixed leading trace columns: t, the 13 states, roll/pitch/yaw (A.8-A.10), applied thrusts
+/// u1..u6, commanded thrusts u1_cmd..u6_cmd. The controller's own columns follow.
+std::vector<std::string> trace_columns(const Controller& controller);
+
+/// Runs the loop from x0 at t = 0 for settings.duration. Row k holds the state at t_k and the
+/// thrusts applied over [t_k, t_k+1); the last row (t = duration) holds the final state and the
+/// command the controller gives there. A controller failure, a model singularity or a plant
+/// failure ends the run early with its status; the rows up to then are all written. `interrupt`,
+/// when set by another thread or a signal handler, ends the run after the current sample.
+RunRecord run_closed_loop(const model::Airframe& airframe, Actuators& actuators, Controller& controller,
+                          const Controller::State& x0, const ClosedLoopSettings& settings,
+                          const FlightMetrics::Reference& reference, TraceSink* trace,
+                          const std::atomic<bool>* interrupt = nullptr);
+
+}  // namespace hexmpc::sim

@@ -1,0 +1,84 @@
+#pragma once
+// Matrix-free GMRES (Saad and Schultz, 1986) with a fixed number of iterations and no restart, as
+// C/GMRES uses it (Ohtsuka, 2004): modified Gram-Schmidt Arnoldi, Givens rotations. All storage is
+// allocated in the constructor; solve() does not allocate.
+#include <cmath>
+
+#include <Eigen/Dense>
+
+namespace hexmpc::solver {
+
+struct GmresResult {
+  int iterations = 0;                 // Krylov vectors used (< kmax only on breakdown)
+  double initial_residual_norm = 0;   // ||b - A x0||
+  double residual_norm = 0;           // ||b - A x|| as the Givens recurrence gives it
+};
+
+class MatrixFreeGmres {
+ public:
+  MatrixFreeGmres(int n, int kmax)
+      : n_(n), kmax_(kmax), V_(n, kmax + 1), H_(kmax + 1, kmax), c_(kmax), s_(kmax), g_(kmax + 1), y_(kmax), w_(n) {}
+
+  int dimension() const { return n_; }
+  int kmax() const { return kmax_; }
+
+  /// Solves A x = b approximately with kmax iterations from the initial guess x (in/out).
+  /// product(v, out) must write out = A v; v and out are Eigen::Ref to length-n vectors.
+  template <class Product>
+  GmresResult solve(const Product& product, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+    GmresResult result;
+    product(x, w_);
+    w_ = b - w_;  // r0 = b - A x0
+    const double beta = w_.norm();
+    result.initial_residual_norm = result.residual_norm = beta;
+    if (!(beta > 0.0)) return result;  // exact, or non-finite (left for the caller to detect)
+    V_.col(0) = w_ / beta;
+    g_.setZero();
+    g_[0] = beta;
+    int k = 0;
+    for (; k < kmax_; ++k) {
+      product(V_.col(k), w_);
+      for (int j = 0; j <= k; ++j) {  // modified Gram-Schmidt
+        H_(j, k) = V_.col(j).dot(w_);
+        w_ -= H_(j, k) * V_.col(j);
+      }
+      H_(k + 1, k) = w_.norm();
+      for (int j = 0; j < k; ++j) apply_rotation(j, H_(j, k), H_(j + 1, k));
+      const double a = H_(k, k), h = H_(k + 1, k), r = std::hypot(a, h);
+      c_[k] = r > 0.0 ? a / r : 1.0;
+      s_[k] = r > 0.0 ? h / r : 0.0;
+      H_(k, k) = r;
+      H_(k + 1, k) = 0.0;
+      g_[k + 1] = -s_[k] * g_[k];
+      g_[k] = c_[k] * g_[k];
+      if (!(h > 1e-14 * r) || k + 1 == kmax_) {  // lucky breakdown or last iteration
+        ++k;
+        break;
+      }
+      V_.col(k + 1) = w_ / h;
+    }
+    // Back substitution H y = g on the k x k upper triangle, then x += V y.
+    for (int i = k - 1; i >= 0; --i) {
+      double sum = g_[i];
+      for (int j = i + 1; j < k; ++j) sum -= H_(i, j) * y_[j];
+      y_[i] = sum / H_(i, i);
+    }
+    for (int j = 0; j < k; ++j) x += y_[j] * V_.col(j);
+    result.iterations = k;
+    result.residual_norm = std::abs(g_[k]);
+    return result;
+  }
+
+ private:
+  void apply_rotation(int j, double& a, double& b) const {
+    const double t = c_[j] * a + s_[j] * b;
+    b = -s_[j] * a + c_[j] * b;
+    a = t;
+  }
+
+  int n_, kmax_;
+  Eigen::MatrixXd V_, H_;
+  Eigen::VectorXd c_, s_, g_, y_, w_;
+};
+
+}  // namespace hexmpc::solver

@@ -1,0 +1,25 @@
+#pragma once
+// Settings of the C/GMRES method (Table 5 defaults) and of its Newton start-up (17).
+namespace hexmpc::solver {
+
+struct SolverSettings {
+  int N = 50;              // grid points on the horizon (Table 5)
+  double Tf = 1.0;         // final horizon length T_f of (16) [s]
+  double alpha = 0.5;      // alpha of (16) [1/s]
+  double zeta = 1000.0;    // stabilisation of the continuation (14) [1/s]
+  int kmax = 5;            // GMRES iterations per update (Table 5)
+  double dt = 0.001;       // sampling period: U(t + dt) = U(t) + U_dot dt [s]
+  double fd_step = 1e-8;   // h of the forward-difference products (not given by the paper)
+  double newton_tolerance = 1e-10;  // ||residual of (17)||_2 at which the start-up stops
+  int newton_max_iterations = 50;
+  /// An update whose ||F(U(t), x(t), t)||_2 exceeds this reports residual_limit. A run that
+  /// tracks the optimum keeps ||F|| far below 1; 1e3 marks a run that has certainly left it.
+  double residual_limit = 1e3;
+};
+
+/// Throws hexmpc::ParameterError naming the field ("/N", "/kmax", ...): N >= 1; Tf, alpha, zeta,
+/// dt, fd_step, newton_tolerance, residual_limit positive and finite; newton_max_iterations >= 1;
+/// 1 <= kmax <= decision_dimension (= dim U).
+void validate(const SolverSettings& settings, int decision_dimension);
+
+}  // namespace hexmpc::solver

@@ -1,0 +1,47 @@
+#pragma once
+// What an update or the start-up of the C/GMRES solver reports.
+#include "solver/gmres.hpp"
+
+namespace hexmpc::solver {
+
+enum class UpdateStatus {
+  ok,
+  non_finite,      // a NaN or Inf appeared; see NonFiniteSource
+  residual_limit,  // ||F(U(t), x(t), t)|| above SolverSettings::residual_limit
+  model_singular,  // the model reported ModelStatus::singular on the horizon
+};
+
+/// Where the first non-finite value was found.
+enum class NonFiniteSource {
+  none,
+  measured_state,       // x(t) passed to update()
+  decision,             // U(t) itself
+  state_prediction,     // x_i of (12a)
+  costate,              // lambda_i of (12b), (12c)
+  optimality_residual,  // F of (13)
+  update_direction,     // U_dot of (15), from GMRES
+};
+
+const char* to_string(UpdateStatus status);
+const char* to_string(NonFiniteSource source);
+
+/// Report of one update(t, x).
+struct UpdateResult {
+  UpdateStatus status = UpdateStatus::ok;
+  /// ||F(U(t), x(t), t)||_2: the residual (13) at the start of the update, before U advances.
+  double optimality_error = 0.0;
+  NonFiniteSource non_finite = NonFiniteSource::none;
+  int non_finite_stage = -1;  // grid index i where it was found, -1 when not stage-wise
+  GmresResult gmres;          // residual of (15) after kmax iterations
+};
+
+/// Report of the Newton start-up on (17).
+struct InitialResult {
+  UpdateStatus status = UpdateStatus::ok;
+  bool converged = false;         // residual_norm <= newton_tolerance
+  int iterations = 0;             // Newton steps taken
+  double residual_norm = 0.0;     // ||[dH/du; C]||_2 of (17) at the returned u_0(0), mu_0(0)
+  double optimality_error = 0.0;  // ||F(U(t0), x0, t0)||_2 of (13) after replicating over the horizon
+};
+
+}  // namespace hexmpc::solver

@@ -1,0 +1,116 @@
+// update() must not allocate. Two independent checks, both armed only around update():
+//  - Eigen's EIGEN_RUNTIME_NO_MALLOC. Under NDEBUG eigen_assert is a no-op, so this TU defines
+//    eigen_assert to count failures instead. It must come before any header that includes Eigen.
+//  - A replacement global operator new that counts calls while armed (std::vector, new, ...).
+// ODR: other TUs instantiate the same Eigen templates without the check, and the linker may keep
+// their copies. The solver here runs on a model type local to this TU, so every solver and
+// Problem function is this TU's own instantiation, and a positive control (a dynamic Eigen
+// allocation made while armed must be caught) proves the check is live in this binary.
+#define EIGEN_RUNTIME_NO_MALLOC
+void hexmpc_test_count_eigen_assert_failure();
+#define eigen_assert(x) ((x) ? static_cast<void>(0) : hexmpc_test_count_eigen_assert_failure())
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <new>
+
+#include "solver/cgmres_solver.hpp"
+#include "support/paper_case1.hpp"
+
+namespace {
+int g_eigen_assert_failures = 0;
+bool g_count_new = false;
+int g_new_calls = 0;
+}  // namespace
+
+void hexmpc_test_count_eigen_assert_failure() { ++g_eigen_assert_failures; }
+
+void* operator new(std::size_t n) {
+  if (g_count_new) ++g_new_calls;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return ::operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace hexmpc {
+namespace {
+
+/// The quaternion model under a name of this TU (see the ODR note above).
+struct NoMallocModel : model::QuaternionModel {
+  using QuaternionModel::QuaternionModel;
+};
+
+}  // namespace
+
+namespace ocp {
+template <>
+class StateCost<NoMallocModel> : public StateCost<model::QuaternionModel> {
+ public:
+  using StateCost<model::QuaternionModel>::StateCost;
+};
+}  // namespace ocp
+
+namespace {
+
+class Armed {
+ public:
+  Armed() {
+    g_eigen_assert_failures = 0;
+    g_new_calls = 0;
+    Eigen::internal::set_is_malloc_allowed(false);
+    g_count_new = true;
+  }
+  ~Armed() {
+    g_count_new = false;
+    Eigen::internal::set_is_malloc_allowed(true);
+  }
+};
+
+TEST(CgmresNoMalloc, PositiveControlCatchesAllocations) {
+  const int n = 1000 + static_cast<int>(g_new_calls);  // a runtime size
+  {
+    Armed armed;
+    Eigen::VectorXd v(n);
+    v.setZero();
+    int* volatile p = new int[64];  // volatile: the allocation cannot be elided
+    delete[] p;
+    g_count_new = false;
+    EXPECT_GE(g_eigen_assert_failures, 1) << "EIGEN_RUNTIME_NO_MALLOC is not live in this TU";
+    EXPECT_GE(g_new_calls, 1) << "the operator new counter is not live";
+  }
+}
+
+TEST(CgmresNoMalloc, UpdateDoesNotAllocate) {
+  const model::Airframe a;
+  const ocp::Problem<NoMallocModel> problem(NoMallocModel{a}, ocp::ThrustBounds{a}, model::RotorFailure::paper_case(1),
+                                            test::paper_case1_weights(), test::paper_case1_references(a));
+  solver::SolverSettings s;  // Table 5: N = 50, kmax = 5
+  solver::CgmresSolver<ocp::Problem<NoMallocModel>> solver(problem, s);
+  NoMallocModel::State x = test::paper_initial_state();
+  solver.initialize(0.0, x);
+  const NoMallocModel plant(a);
+  int eigen_failures = 0, new_calls = 0;
+  for (int k = 0; k < 20; ++k) {
+    solver::UpdateResult r;
+    {
+      Armed armed;
+      r = solver.update(k * s.dt, x);
+      eigen_failures += g_eigen_assert_failures;
+      new_calls += g_new_calls;
+    }
+    ASSERT_EQ(r.status, solver::UpdateStatus::ok);
+    NoMallocModel::State dx;
+    plant.f(x, solver.control(), dx);
+    x += s.dt * dx;
+  }
+  EXPECT_EQ(eigen_failures, 0);
+  EXPECT_EQ(new_calls, 0);
+}
+
+}  // namespace
+}  // namespace hexmpc
