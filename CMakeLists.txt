@@ -40,16 +40,16 @@ file(GLOB_RECURSE HEXMPC_CORE_SOURCES CONFIGURE_DEPENDS
   src/model/*.cpp src/ocp/*.cpp src/solver/*.cpp src/equilibrium/*.cpp src/sim/*.cpp src/io/*.cpp
   src/batch/*.cpp)
 add_library(hexmpc_core STATIC ${HEXMPC_CORE_SOURCES})
-# GCC 12 at -O3 reports false -Warray-bounds positives inside nlohmann-json's object handling when
-# JSON_DIAGNOSTICS is on (in std::_Rb_tree::begin of an object built from an initializer list).
-# Silence exactly that warning, only in the files that build JSON, and only for GCC 12.
+# GCC 12-14 at -O3 report false -Warray-bounds positives inside nlohmann-json's set_parents() when
+# JSON_DIAGNOSTICS is on (nlohmann/json issues 3808 and 4819; fixed in GCC 15). Silence exactly
+# that warning, only in the files that build JSON, and only for GCC before 15.
 function(hexmpc_json_sources)
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 15)
     set_source_files_properties(${ARGN} PROPERTIES COMPILE_OPTIONS "-Wno-array-bounds")
   endif()
 endfunction()
 file(GLOB_RECURSE HEXMPC_JSON_SOURCES CONFIGURE_DEPENDS src/io/*.cpp src/batch/*.cpp src/app/*.cpp
-  tests/io/*.cpp tests/app/*.cpp tests/batch/*.cpp)
+  tests/io/*.cpp tests/app/*.cpp tests/batch/*.cpp tests/equilibrium/test_cmd_*.cpp)
 hexmpc_json_sources(${HEXMPC_JSON_SOURCES})
 target_include_directories(hexmpc_core PUBLIC src)
 target_compile_definitions(hexmpc_core PUBLIC JSON_DIAGNOSTICS=1

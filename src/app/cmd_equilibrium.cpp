@@ -1,19 +1,8 @@
 // `hexmpc equilibrium`: the dynamic equilibrium of Appendix B (B.15)-(B.18) and the yaw-rate
 // reference w3bar of Eq. (22) for a set of stopped rotors.
 
-// GCC 12-14 report a false -Warray-bounds inside nlohmann::json's set_parents() when
-// JSON_DIAGNOSTICS=1 at -O3 (nlohmann/json#3808, #4819; fixed in GCC 15). The warning points into
-// the library and standard headers, so it is silenced for the headers only, included first.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Warray-bounds"
-#endif
-#include <nlohmann/json.hpp>
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
-
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <fstream>
 #include <iomanip>
 #include <memory>

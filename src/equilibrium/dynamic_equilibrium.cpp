@@ -280,7 +280,7 @@ void fill_point(const EquilibriumConstraints& c, const Eigen::VectorXd& z, doubl
   out.phi = z[0];
   out.theta = z[1];
   out.psi_dot = z[2];
-  out.body_rates = body_rates(z[0], z[1], z[2]);  // (B.15)
+  out.body_rates = body_rates(z[0], z[1], z[2]).array() + 0.0;  // (B.15); + 0.0 turns -0 into 0
   out.w3bar = out.body_rates[2];                  // w_de3, Eq. (22)'s reference
   out.tilt = std::acos(std::clamp(std::cos(z[0]) * std::cos(z[1]), -1.0, 1.0));
   out.thrusts = c.thrusts(z);
@@ -402,7 +402,8 @@ Result solve_dynamic_equilibrium(const model::Airframe& airframe, const model::R
   if (minima.empty()) {
     out.status = Status::no_equilibrium_within_bounds;
     msg << "no equilibrium: none of " << out.starts_run << " starts reached a point satisfying (B.16)-(B.17) with "
-        << u_min << " <= u_i <= " << u_max << " N and |psi_dot| <= " << settings.max_psi_dot << " rad/s";
+        << u_min << " <= u_i <= " << u_max << " N and " << settings.min_psi_dot << " <= |psi_dot| <= "
+        << settings.max_psi_dot << " rad/s (a multi-start search, not a proof), and no level static hover exists";
     out.message = msg.str();
     return out;
   }

@@ -1,16 +1,5 @@
-// GCC 12-14 report a false -Warray-bounds inside nlohmann::json (JSON_DIAGNOSTICS=1, -O3;
-// nlohmann/json#3808, #4819). It points into the library and standard headers, so those are included
-// first with the warning silenced.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Warray-bounds"
-#endif
-#include <nlohmann/json.hpp>
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
-
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <fstream>
