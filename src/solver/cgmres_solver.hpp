@@ -130,6 +130,11 @@ class CgmresSolver {
   double optimality_error() const { return opt_error_; }
   int decision_dimension() const { return dim_; }
   const Eigen::VectorXd& decision() const { return U_; }
+  /// Replaces U (a warm start, or a test's chosen point); U_dot is reset to 0.
+  void set_decision(const Eigen::VectorXd& U) {
+    U_ = U;
+    U_dot_.setZero();
+  }
   const Eigen::VectorXd& decision_rate() const { return U_dot_; }
   const Problem& problem() const { return problem_; }
   const SolverSettings& settings() const { return settings_; }

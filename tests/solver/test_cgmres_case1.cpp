@@ -3,9 +3,11 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "model/errors.hpp"
 #include "solver/cgmres_solver.hpp"
+#include "support/finite_difference.hpp"
 #include "support/paper_case1.hpp"
 
 namespace hexmpc::solver {
@@ -85,6 +87,52 @@ TEST(CgmresCase1, ResidualLimitIsReported) {
   const UpdateResult r = solver.update(0.0, x);
   EXPECT_EQ(r.status, UpdateStatus::residual_limit);
   EXPECT_GT(r.optimality_error, 1e-30);
+}
+
+// (12a)-(12e) are the exact optimality conditions of the discretised problem: with
+// J_d(U) = phi(x_N) + sum_i dtau [L(x_i, u_i) + mu_i^T C(u_i)], x_{i+1} = x_i + dtau f(x_i, u_i),
+// each stage block of F (13) is dJ_d/d(u_i, u'_i, mu_i) / dtau. Checked by central differences.
+TEST(CgmresCase1, OptimalityResidualIsTheGradientOfTheDiscreteLagrangian) {
+  const model::Airframe a;
+  ocp::CostWeights w = test::paper_case1_weights();
+  ocp::StateWeights terminal = w.state * 2.0;
+  terminal[12] = 1.0;
+  w.terminal_state = terminal;
+  ocp::References refs = test::paper_case1_references(a);
+  refs.yaw_rate.enabled = true;
+  refs.yaw_rate.w3bar = -3.0;
+  const ocp::Problem<QuaternionModel> problem(QuaternionModel{a}, ocp::ThrustBounds{a}, model::RotorFailure::paper_case(1),
+                                              w, refs);
+  SolverSettings s;
+  s.N = 8;
+  Solver solver(problem, s);
+  const QuaternionModel::State x0 = test::paper_initial_state();
+  solver.initialize(0.0, x0);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> noise(-0.3, 0.3);
+  Eigen::VectorXd U = solver.decision();
+  for (int i = 0; i < U.size(); ++i) U[i] += noise(rng);
+  solver.set_decision(U);
+  const double t = 1.7, T = solver.horizon_length(t), dtau = T / s.N;
+  const int m = problem.stage_dimension(), nw = problem.working_count();
+  auto discrete_lagrangian = [&](const Eigen::VectorXd& V) {
+    QuaternionModel::State x = x0, dx;
+    double J = 0.0;
+    Eigen::VectorXd c(nw);
+    for (int i = 0; i < s.N; ++i) {
+      const Eigen::VectorXd stage = V.segment(i * m, m);
+      const ocp::StageReference p = problem.parameter(t + i * dtau);
+      problem.constraints(stage, c);
+      J += dtau * (problem.stage_cost(x, stage, p) + stage.tail(nw).dot(c));
+      problem.dynamics(x, stage, dx);
+      x += dtau * dx;
+    }
+    return J + problem.terminal_cost(x, problem.parameter(t + T));
+  };
+  Eigen::VectorXd F(U.size());
+  ASSERT_EQ(solver.evaluate_optimality_residual(t, x0, F), model::ModelStatus::ok);
+  const Eigen::VectorXd grad = test::central_gradient_n(discrete_lagrangian, U, 1e-6);
+  EXPECT_LT(test::relative_error(F, grad / dtau), 1e-6);
 }
 
 TEST(CgmresCase1, SettingsAreValidatedAgainstDimU) {
