@@ -6,19 +6,89 @@
 #include "io/errors.hpp"
 #include "io/system_info.hpp"
 #include "io/trace_csv.hpp"
+#include "equilibrium/dynamic_equilibrium.hpp"
+#include "model/errors.hpp"
+#include "sim/cgmres_controller.hpp"
 #include "sim/open_loop.hpp"
 
 namespace hexmpc::io {
 
 using nlohmann::json;
 
-std::unique_ptr<sim::Controller> make_controller(const Scenario& s) {
+namespace {
+
+template <std::size_t N, class V>
+V to_vector(const std::array<double, N>& a) {
+  V v;
+  for (std::size_t i = 0; i < N; ++i) v[static_cast<Eigen::Index>(i)] = a[i];
+  return v;
+}
+
+}  // namespace
+
+ResolvedYawRate resolve_yaw_rate(const Scenario& s) {
+  ResolvedYawRate y;
+  const YawRateReference& in = s.cost.yaw_rate;
+  y.enabled = in.enabled;
+  y.w3bar = in.w3bar;
+  y.t_mid = in.t_mid;
+  if (!in.enabled || !in.from_equilibrium) return y;
+  const model::Airframe airframe(s.airframe);
+  const auto eq = equilibrium::solve_dynamic_equilibrium(airframe, s.failure.rotors, equilibrium::Settings{});
+  y.equilibrium = {{"status", equilibrium::to_string(eq.status)}, {"message", eq.message}};
+  if (eq.status != equilibrium::Status::found) {
+    throw InputError(s.source, "/cost/yaw_rate_reference/w3bar",
+                     "\"equilibrium\" asked for, but the Appendix B solver found none: " + eq.message);
+  }
+  y.w3bar = eq.w3bar;
+  y.equilibrium["w3bar"] = eq.w3bar;
+  y.equilibrium["roll"] = eq.phi;
+  y.equilibrium["pitch"] = eq.theta;
+  y.equilibrium["psi_dot"] = eq.psi_dot;
+  y.equilibrium["J_de"] = eq.j_de;
+  y.equilibrium["thrusts"] = std::vector<double>(eq.thrusts.data(), eq.thrusts.data() + 6);
+  return y;
+}
+
+std::unique_ptr<sim::Controller> make_controller(const Scenario& s, const ResolvedYawRate& yaw) {
   const auto& c = s.controller;
   if (c.type == "open_loop") {
     if (c.open_loop.schedule_file) return std::make_unique<sim::ScheduledThrusts>(c.open_loop.schedule);
     return std::make_unique<sim::ConstantThrusts>(*c.open_loop.thrusts);
   }
-  throw InputError(s.source, "/controller/type", "unknown controller type \"" + c.type + "\"");
+  const model::Airframe airframe(s.airframe);
+  ocp::CostWeights w;
+  w.state = to_vector<13, ocp::StateWeights>(s.cost.state_weights);
+  w.terminal_state = to_vector<13, ocp::StateWeights>(s.cost.terminal_state_weights);
+  w.input = to_vector<6, Thrusts>(s.cost.input_weights);
+  w.dummy = to_vector<6, Thrusts>(s.cost.dummy_weights);
+  ocp::References r;
+  r.x_ref = to_vector<9, ocp::TranslationalReference>(s.cost.state_reference);
+  r.q_ref = to_vector<4, Vec4>(s.cost.quaternion_reference);
+  r.u_ref = to_vector<6, Thrusts>(s.cost.input_reference);
+  r.yaw_rate.enabled = yaw.enabled;
+  r.yaw_rate.w3bar = yaw.w3bar;
+  r.yaw_rate.t_mid = yaw.t_mid;
+  solver::SolverSettings g;
+  g.N = c.cgmres.N;
+  g.Tf = c.cgmres.T_f;
+  g.alpha = c.cgmres.alpha;
+  g.zeta = c.cgmres.zeta;
+  g.kmax = c.cgmres.kmax;
+  g.dt = c.dt;
+  g.fd_step = c.cgmres.fd_step;
+  g.newton_tolerance = c.cgmres.newton_tolerance;
+  g.newton_max_iterations = c.cgmres.newton_max_iterations;
+  g.residual_limit = c.cgmres.residual_limit;
+  const long updates = std::lround(s.simulation.duration / c.dt) + 1;
+  try {
+    if (c.cgmres.model == "euler") {
+      return std::make_unique<sim::CgmresController<model::EulerModel>>(airframe, s.failure.rotors, w, r, g, updates);
+    }
+    return std::make_unique<sim::CgmresController<model::QuaternionModel>>(airframe, s.failure.rotors, w, r, g, updates);
+  } catch (const ParameterError& e) {
+    throw InputError(s.source, "/controller", std::string(e.field()) + ": " + e.what());
+  }
 }
 
 namespace {
@@ -38,6 +108,21 @@ json vec(const double* p, int n) {
 }
 
 }  // namespace
+
+json timing_statistics(std::vector<double> us) {
+  if (us.empty()) return {{"count", 0}};
+  std::sort(us.begin(), us.end());
+  auto q = [&](double p) {
+    const double pos = p * static_cast<double>(us.size() - 1);
+    const auto lo = static_cast<std::size_t>(std::floor(pos));
+    const auto hi = std::min(lo + 1, us.size() - 1);
+    return us[lo] + (pos - static_cast<double>(lo)) * (us[hi] - us[lo]);
+  };
+  double sum = 0.0;
+  for (double v : us) sum += v;
+  return {{"count", us.size()}, {"mean", sum / static_cast<double>(us.size())}, {"median", q(0.5)},
+          {"p99", q(0.99)}, {"max", us.back()}, {"clock", "steady_clock, update() only"}};
+}
 
 json judge_recovery(const Scenario& s, const sim::RunRecord& r, bool& recovered) {
   const auto& m = r.metrics;
@@ -65,7 +150,8 @@ RunReport run_scenario(const Scenario& s, const RunOptions& opt) {
   }
 
   const model::Airframe airframe(s.airframe);
-  auto controller = make_controller(s);
+  const ResolvedYawRate yaw = resolve_yaw_rate(s);
+  auto controller = make_controller(s, yaw);
   sim::Actuators actuators(s.failure.rotors, s.airframe.u_min, s.airframe.u_max, s.failure.stopped_thrust,
                            s.recovery.t_settle);
   sim::FlightMetrics::Reference ref;
@@ -115,8 +201,29 @@ RunReport run_scenario(const Scenario& s, const RunOptions& opt) {
                      {"max_violation_t", r.saturation.max_violation_t},
                      {"max_violation_after_settle", r.saturation.max_violation_after_settle}};
   j["integrator"] = {{"steps", r.plant_steps}, {"reinitialisations", r.plant_reinits}};
-  j["controller"] = {{"name", controller->name()}};
   j["timing"] = {{"wall_s", wall}};
+  j["controller"] = {{"name", controller->name()}};
+  if (yaw.enabled) {
+    j["controller"]["yaw_rate_reference"] = {{"w3bar", yaw.w3bar}, {"t_mid", yaw.t_mid},
+                                             {"source", yaw.equilibrium.is_null() ? "scenario" : "equilibrium"}};
+    if (!yaw.equilibrium.is_null()) j["controller"]["yaw_rate_reference"]["equilibrium"] = yaw.equilibrium;
+  }
+  if (const auto* cg = dynamic_cast<const sim::CgmresControllerBase*>(controller.get())) {
+    const sim::CgmresReport& c = cg->report();
+    j["controller"]["model"] = c.model;
+    j["controller"]["layout"] = "working rotors only: [u, u', mu] per stage";
+    j["controller"]["working_rotors"] = c.working_rotors;
+    j["controller"]["decision_dimension"] = c.decision_dimension;
+    j["controller"]["initial_solve"] = {{"status", solver::to_string(c.initial.status)},
+                                        {"converged", c.initial.converged},
+                                        {"iterations", c.initial.iterations},
+                                        {"residual_norm", c.initial.residual_norm},
+                                        {"optimality_error", c.initial.optimality_error}};
+    j["controller"]["updates"] = c.updates;
+    j["controller"]["max_opt_error"] = c.max_optimality_error;
+    j["controller"]["max_opt_error_t"] = c.max_optimality_error_t;
+    j["timing"]["update_us"] = timing_statistics(c.update_us);
+  }
   if (write_trace) {
     trace->commit();
     j["trace"] = {{"file", rep.trace_file.filename().string()}, {"rows", trace->rows_written()},

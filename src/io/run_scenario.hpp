@@ -26,8 +26,20 @@ struct RunReport {
   std::filesystem::path trace_file, summary_file;
 };
 
-/// The controller a scenario names.
-std::unique_ptr<sim::Controller> make_controller(const Scenario& s);
+/// The yaw-rate reference (22) a run uses: the scenario's w3bar, or the Appendix B solution when
+/// it asks for "equilibrium" (then `equilibrium` describes that solution).
+struct ResolvedYawRate {
+  bool enabled = false;
+  double w3bar = 0.0, t_mid = 2.0;
+  nlohmann::json equilibrium;  // null unless computed
+};
+ResolvedYawRate resolve_yaw_rate(const Scenario& s);
+
+/// The controller a scenario names. Throws InputError when its settings are invalid.
+std::unique_ptr<sim::Controller> make_controller(const Scenario& s, const ResolvedYawRate& yaw);
+
+/// mean, median, p99 and max of per-update times [us].
+nlohmann::json timing_statistics(std::vector<double> us);
 
 /// Judges a finished run against the scenario's recovery criteria: a "recovery" JSON object with
 /// each figure, its limit and whether it passed.

@@ -117,7 +117,7 @@ InitialStateSection read_initial_state(ObjectReader r) {
 ControllerSection read_controller(ObjectReader r, const model::AirframeParameters& a, const FailureSection& f,
                                   const std::filesystem::path& base_dir) {
   ControllerSection c;
-  c.type = r.choice("type", "open_loop", {"open_loop"});
+  c.type = r.choice("type", "open_loop", {"open_loop", "cgmres"});
   c.dt = r.positive("dt", c.dt);
   if (c.type == "open_loop") {
     const bool has_t = r.has("thrusts"), has_s = r.has("schedule");

@@ -25,11 +25,12 @@ struct CostWeights {
   const StateWeights& terminal() const { return terminal_state ? *terminal_state : state; }
 };
 
-/// Sigmoid yaw-rate reference (22): x_ref9(t) = w3bar / (1 + exp(-(t - 2))).
+/// Sigmoid yaw-rate reference (22): x_ref9(t) = w3bar / (1 + exp(-(t - t_mid))), t_mid = 2 s.
 struct YawRateReference {
   bool enabled = false;
   double w3bar = 0.0;  // [rad/s]
-  double value(double t) const { return w3bar / (1.0 + std::exp(-(t - 2.0))); }
+  double t_mid = 2.0;  // [s]
+  double value(double t) const { return w3bar / (1.0 + std::exp(-(t - t_mid))); }
 };
 
 /// The reference p(tau) at one instant: what the state cost needs on one grid point.
