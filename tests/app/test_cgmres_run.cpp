@@ -1,0 +1,127 @@
+// C/GMRES runs end to end through the CLI: recovery from a benign start, a divergence that is
+// reported (not hidden), the dimension of U per layout, and the Appendix B yaw-rate reference.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "support/cli.hpp"
+
+namespace hexmpc::test {
+namespace {
+
+using nlohmann::json;
+
+std::vector<std::vector<std::string>> read_csv(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+TEST(CgmresRun, Case1RecoversFromATwentyDegreeTilt) {
+  const auto dir = scratch_dir();
+  write_file(dir / "s.json", R"({"failure": {"case": 1}, "controller": {"type": "cgmres"},
+    "initial_state": {"velocity": [0, 0, 0], "angular_velocity": [0, 0, 0], "euler_angles": [0.349, 0, 0]},
+    "simulation": {"duration": 5}})");
+  const CliResult r = run_cli({"run", (dir / "s.json").string(), "--out", dir.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json s = json::parse(read_file(dir / "summary.json"));
+  EXPECT_EQ(s["status"], "recovered") << s["recovery"].dump();
+  EXPECT_LT(s["final"]["position_error"].get<double>(), 0.05);
+  EXPECT_EQ(s["controller"]["decision_dimension"], 750);  // 50 stages x 3 x 5 working rotors
+  EXPECT_EQ(s["controller"]["working_rotors"], 5);
+  EXPECT_TRUE(s["controller"]["initial_solve"]["converged"].get<bool>());
+  EXPECT_LT(s["controller"]["initial_solve"]["residual_norm"].get<double>(), 1e-10);
+  EXPECT_EQ(s["controller"]["updates"], 5001);
+  EXPECT_EQ(s["timing"]["update_us"]["count"], 5001);
+  EXPECT_GT(s["timing"]["update_us"]["median"].get<double>(), 0.0);
+
+  const auto rows = read_csv(dir / "trace.csv");
+  const auto& h = rows.front();
+  ASSERT_EQ(h.size(), 37u);
+  EXPECT_EQ(h[29], "u1_dummy");
+  EXPECT_EQ(h[35], "opt_error");
+  EXPECT_EQ(h[36], "update_us");
+  // The bound equality (19) holds along the run: (u - c)^2 + u'^2 = r^2 for working rotors.
+  const double c = (0.1046 + 6.0) / 2, rad = (6.0 - 0.1046) / 2;
+  for (std::size_t k = 1; k < rows.size(); k += 500) {
+    const double u1 = std::stod(rows[k][23]), d1 = std::stod(rows[k][29]);
+    EXPECT_NEAR((u1 - c) * (u1 - c) + d1 * d1, rad * rad, 1e-2) << "row " << k;
+    EXPECT_EQ(std::stod(rows[k][34]), 0.0);  // rotor 6 is stopped: no dummy
+    EXPECT_TRUE(std::isfinite(std::stod(rows[k][35])));
+  }
+}
+
+TEST(CgmresRun, PaperCase1AtKmax5DivergesAndSaysWhere) {
+  // At the paper's settings case 1 diverges (paper-notes.md: so does the best public
+  // implementation at kmax = 5). The run must stop with a clear status, keep the trace, exit 3.
+  const auto dir = scratch_dir();
+  const CliResult r = run_cli({"run", source_path("configs/paper/case1.json").string(), "--out", dir.string()});
+  ASSERT_EQ(r.code, 3) << r.out << r.err;
+  EXPECT_NE(r.err.find("diverged"), std::string::npos) << r.err;
+  const json s = json::parse(read_file(dir / "summary.json"));
+  EXPECT_EQ(s["status"], "diverged");
+  const double t_end = s["ended_at"]["t"].get<double>();
+  EXPECT_GT(t_end, 1.0);
+  EXPECT_LT(t_end, 20.0);
+  EXPECT_NE(s["message"].get<std::string>().find("residual_limit"), std::string::npos) << s["message"];
+  EXPECT_GT(s["controller"]["max_opt_error"].get<double>(), 1e3);
+  const auto rows = read_csv(dir / "trace.csv");
+  ASSERT_GT(rows.size(), 2u);
+  EXPECT_DOUBLE_EQ(std::stod(rows.back()[0]), t_end);  // the trace reaches the failing sample
+  for (const auto& cell : rows.back()) EXPECT_TRUE(std::isfinite(std::stod(cell))) << cell;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) EXPECT_NE(e.path().extension(), ".tmp");
+}
+
+TEST(CgmresRun, DecisionDimensionFollowsTheWorkingRotors) {
+  const auto dir = scratch_dir();
+  for (const auto& [failure, dim] : std::vector<std::pair<std::string, int>>{{"{}", 900}, {R"({"case": 5})", 450}}) {
+    write_file(dir / "s.json", R"({"failure": )" + failure + R"(, "controller": {"type": "cgmres"},
+      "airframe": {"u_max": 12}, "simulation": {"duration": 0.01}})");
+    const CliResult r = run_cli({"run", (dir / "s.json").string(), "--out", (dir / "o").string(), "-q"});
+    ASSERT_NE(r.code, 2) << r.err;
+    const json s = json::parse(read_file(dir / "o" / "summary.json"));
+    EXPECT_EQ(s["controller"]["decision_dimension"], dim) << failure;
+  }
+}
+
+TEST(CgmresRun, EquilibriumYawRateIsResolvedAtStartUp) {
+  const auto dir = scratch_dir();
+  const CliResult r = run_cli({"run", source_path("configs/paper/case6.json").string(), "--out", dir.string(),
+                               "--set", "/simulation/duration=0.01", "-q"});
+  ASSERT_NE(r.code, 2) << r.err;
+  const json s = json::parse(read_file(dir / "summary.json"));
+  const json& y = s["controller"]["yaw_rate_reference"];
+  EXPECT_EQ(y["source"], "equilibrium");
+  EXPECT_EQ(y["equilibrium"]["status"], "found");
+  EXPECT_NEAR(y["w3bar"].get<double>(), y["equilibrium"]["w3bar"].get<double>(), 0.0);
+  EXPECT_LT(y["w3bar"].get<double>(), -11.2);  // case 6 asks for a much faster spin than case 4
+}
+
+TEST(CgmresRun, InvalidSolverSettingsAreBadInput) {
+  const auto dir = scratch_dir();
+  write_file(dir / "s.json", R"({"failure": {"case": 1}, "controller": {"type": "cgmres", "kmax": 0}})");
+  CliResult r = run_cli({"run", (dir / "s.json").string(), "--out", (dir / "o").string()});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("/controller/kmax: expected an integer 1.."), std::string::npos) << r.err;
+  write_file(dir / "s.json", R"({"failure": {"case": 1}, "controller": {"type": "cgmres", "N": 2, "kmax": 31}})");
+  r = run_cli({"run", (dir / "s.json").string(), "--out", (dir / "o").string()});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("/controller/kmax: expected kmax <= dim U = 30"), std::string::npos) << r.err;
+  write_file(dir / "s.json", R"({"controller": {"type": "open_loop", "kmax": 5}})");
+  r = run_cli({"validate", (dir / "s.json").string()});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("/controller/kmax: unknown key"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "o"));
+}
+
+}  // namespace
+}  // namespace hexmpc::test
