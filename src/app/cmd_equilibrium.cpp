@@ -15,6 +15,8 @@
 #include "app/commands.hpp"
 #include "app/exit_codes.hpp"
 #include "equilibrium/dynamic_equilibrium.hpp"
+#include "io/json_reader.hpp"
+#include "io/scenario.hpp"
 #include "model/airframe.hpp"
 #include "model/errors.hpp"
 #include "model/rotors.hpp"
@@ -29,57 +31,15 @@ struct InputError {
   std::string message;
 };
 
-// Strict reader of an airframe JSON object (fields of model::AirframeParameters, inertia as a 3x3
-// array); unknown keys are rejected. A stand-in until the shared scenario parser in io/ exists.
+// An airframe file: the same strict reader as a scenario's /airframe section (io/scenario.hpp).
 model::AirframeParameters read_airframe_file(const std::string& file, bool& has_u_max) {
-  has_u_max = false;
-  std::ifstream in(file);
-  if (!in) throw InputError{file + ": cannot open the airframe file"};
-  nlohmann::json j;
   try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError{file + ": not valid JSON: " + e.what()};
+    const nlohmann::json j = io::read_json_file(file);
+    has_u_max = j.is_object() && j.contains("u_max");
+    return io::parse_airframe(j, file, "");
+  } catch (const io::InputError& e) {
+    throw InputError{e.what()};
   }
-  auto fail = [&](const std::string& path, const std::string& what) {
-    return InputError{file + ": " + (path.empty() ? "/" : path) + ": " + what};
-  };
-  if (!j.is_object()) throw fail("", "expected a JSON object with airframe fields");
-  auto number = [&](const nlohmann::json& v, const std::string& path) {
-    if (!v.is_number()) throw fail(path, "expected a number, got " + std::string(v.type_name()));
-    const double x = v.get<double>();
-    if (!std::isfinite(x)) throw fail(path, "expected a finite number");
-    return x;
-  };
-  model::AirframeParameters p;
-  for (const auto& [key, value] : j.items()) {
-    const std::string path = "/" + key;
-    if (key == "mass") p.mass = number(value, path);
-    else if (key == "gravity") p.gravity = number(value, path);
-    else if (key == "arm_length") p.arm_length = number(value, path);
-    else if (key == "rotor_coefficient") p.rotor_coefficient = number(value, path);
-    else if (key == "drag_coefficient") p.drag_coefficient = number(value, path);
-    else if (key == "u_min") p.u_min = number(value, path);
-    else if (key == "u_max") {
-      p.u_max = number(value, path);
-      has_u_max = true;
-    }
-    else if (key == "inertia") {
-      if (!value.is_array() || value.size() != 3) throw fail(path, "expected a 3x3 array of numbers");
-      for (std::size_t r = 0; r < 3; ++r) {
-        const std::string row_path = path + "/" + std::to_string(r);
-        if (!value[r].is_array() || value[r].size() != 3) throw fail(row_path, "expected an array of 3 numbers");
-        for (std::size_t c = 0; c < 3; ++c) {
-          p.inertia(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) =
-              number(value[r][c], row_path + "/" + std::to_string(c));
-        }
-      }
-    } else {
-      throw fail(path, "unknown key (expected mass, gravity, arm_length, rotor_coefficient, drag_coefficient, "
-                       "u_min, u_max, inertia)");
-    }
-  }
-  return p;
 }
 
 std::vector<int> parse_rotor_list(const std::string& text) {

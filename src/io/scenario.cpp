@@ -20,6 +20,7 @@ void require_non_negative(ObjectReader& r, const std::string& key, const std::ar
 }
 
 model::AirframeParameters read_airframe(ObjectReader r) {
+  // Table 4; an invalid combination is reported at the field it names.
   model::AirframeParameters p;
   p.mass = r.number("mass", p.mass);
   p.gravity = r.number("gravity", p.gravity);
@@ -316,6 +317,10 @@ json resolved_json(const Scenario& s) {
 }
 
 }  // namespace
+
+model::AirframeParameters parse_airframe(const json& object, const std::string& file, const std::string& path) {
+  return read_airframe(ObjectReader(object, file, path));
+}
 
 Scenario parse_scenario(const json& doc, const std::string& file, const std::filesystem::path& base_dir) {
   ObjectReader top(doc, file, "");

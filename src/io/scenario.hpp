@@ -110,6 +110,9 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
 /// Validates an already parsed document; relative paths inside it resolve against `base_dir`.
 Scenario parse_scenario(const nlohmann::json& doc, const std::string& file, const std::filesystem::path& base_dir);
 
+/// Reads an airframe object (the /airframe section, or a whole airframe file when path is "").
+model::AirframeParameters parse_airframe(const nlohmann::json& object, const std::string& file, const std::string& path);
+
 /// Applies one "--set /json/pointer=VALUE" override; VALUE is JSON, or a plain string when it
 /// does not parse as JSON.
 void apply_override(nlohmann::json& doc, const std::string& assignment, const std::string& file);

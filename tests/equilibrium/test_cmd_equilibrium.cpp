@@ -107,7 +107,7 @@ TEST(EquilibriumCli, AirframeFileIsReadStrictly) {
   const CliRun syntax = run({"equilibrium", "--case", "4", "--airframe",
                              write_file("eq_airframe_syntax.json", "{\"mass\": }")});
   EXPECT_EQ(syntax.code, kExitBadInput);
-  EXPECT_NE(syntax.err.find("not valid JSON"), std::string::npos) << syntax.err;
+  EXPECT_NE(syntax.err.find("invalid JSON"), std::string::npos) << syntax.err;
 }
 
 }  // namespace
