@@ -29,7 +29,10 @@ else()
 endif()
 
 add_compile_options(-Wall -Wextra)
+string(TOUPPER "${CMAKE_BUILD_TYPE}" HEXMPC_BUILD_TYPE_UPPER)
+set(HEXMPC_EXTRA_FLAGS "-Wall -Wextra")
 if(HEXMPC_SANITIZE)
+  string(APPEND HEXMPC_EXTRA_FLAGS " -fsanitize=address,undefined")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
@@ -55,7 +58,8 @@ target_include_directories(hexmpc_core PUBLIC src)
 target_compile_definitions(hexmpc_core PUBLIC JSON_DIAGNOSTICS=1
   HEXMPC_VERSION="${PROJECT_VERSION}"
   HEXMPC_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
-  HEXMPC_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
+  HEXMPC_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+  HEXMPC_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${HEXMPC_BUILD_TYPE_UPPER}} ${HEXMPC_EXTRA_FLAGS}")
 target_link_libraries(hexmpc_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ${HEXMPC_CVODE}
   NLopt::nlopt Threads::Threads)
 

@@ -12,6 +12,7 @@ packages=(
   libnlopt-cxx-dev     # NLopt (SLSQP): the Appendix B equilibrium optimisation
   libgtest-dev         # GoogleTest
   libbenchmark-dev     # Google Benchmark
+  parallel             # GNU parallel: the sharded-sweep test (tests/batch) and docs/sweeps.md
 )
 
 missing=()

@@ -17,6 +17,9 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   add_run_command(app, ctx);
   add_validate_command(app, ctx);
   add_equilibrium_command(app, ctx);
+  add_sweep_command(app, ctx);
+  add_merge_command(app, ctx);
+  add_bench_command(app, ctx);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

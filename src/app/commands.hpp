@@ -17,6 +17,9 @@ struct CommandContext {
 void add_run_command(CLI::App& app, CommandContext& ctx);
 void add_validate_command(CLI::App& app, CommandContext& ctx);
 void add_equilibrium_command(CLI::App& app, CommandContext& ctx);
+void add_sweep_command(CLI::App& app, CommandContext& ctx);
+void add_merge_command(CLI::App& app, CommandContext& ctx);
+void add_bench_command(CLI::App& app, CommandContext& ctx);
 
 /// Parses argv, runs the chosen subcommand and returns the process exit code. Writes only to
 /// `out` and `err`, so tests can call it in-process.

@@ -80,12 +80,18 @@ std::unique_ptr<sim::Controller> make_controller(const Scenario& s, const Resolv
   g.newton_tolerance = c.cgmres.newton_tolerance;
   g.newton_max_iterations = c.cgmres.newton_max_iterations;
   g.residual_limit = c.cgmres.residual_limit;
+  g.preconditioner = c.cgmres.preconditioner == "stage_block" ? solver::Preconditioner::stage_block
+                                                              : solver::Preconditioner::none;
+  ocp::BoundSettings bounds;
+  bounds.formulation = c.cgmres.bounds == "fischer_burmeister" ? ocp::BoundFormulation::fischer_burmeister
+                                                                : ocp::BoundFormulation::dummy;
+  bounds.fb_smoothing = c.cgmres.fb_smoothing;
   const long updates = std::lround(s.simulation.duration / c.dt) + 1;
   try {
     if (c.cgmres.model == "euler") {
-      return std::make_unique<sim::CgmresController<model::EulerModel>>(airframe, s.failure.rotors, w, r, g, updates);
+      return std::make_unique<sim::CgmresController<model::EulerModel>>(airframe, s.failure.rotors, w, r, g, updates, bounds);
     }
-    return std::make_unique<sim::CgmresController<model::QuaternionModel>>(airframe, s.failure.rotors, w, r, g, updates);
+    return std::make_unique<sim::CgmresController<model::QuaternionModel>>(airframe, s.failure.rotors, w, r, g, updates, bounds);
   } catch (const ParameterError& e) {
     throw InputError(s.source, "/controller", std::string(e.field()) + ": " + e.what());
   }
@@ -211,7 +217,11 @@ RunReport run_scenario(const Scenario& s, const RunOptions& opt) {
   if (const auto* cg = dynamic_cast<const sim::CgmresControllerBase*>(controller.get())) {
     const sim::CgmresReport& c = cg->report();
     j["controller"]["model"] = c.model;
-    j["controller"]["layout"] = "working rotors only: [u, u', mu] per stage";
+    j["controller"]["layout"] = s.controller.cgmres.bounds == "fischer_burmeister"
+                                    ? "working rotors only: [u, nu_lo, nu_hi] per stage (Fischer-Burmeister bounds)"
+                                    : "working rotors only: [u, u', mu] per stage";
+    j["controller"]["bounds"] = s.controller.cgmres.bounds;
+    j["controller"]["preconditioner"] = s.controller.cgmres.preconditioner;
     j["controller"]["working_rotors"] = c.working_rotors;
     j["controller"]["decision_dimension"] = c.decision_dimension;
     j["controller"]["initial_solve"] = {{"status", solver::to_string(c.initial.status)},
@@ -223,6 +233,7 @@ RunReport run_scenario(const Scenario& s, const RunOptions& opt) {
     j["controller"]["max_opt_error"] = c.max_optimality_error;
     j["controller"]["max_opt_error_t"] = c.max_optimality_error_t;
     j["timing"]["update_us"] = timing_statistics(c.update_us);
+    rep.update_us = c.update_us;
   }
   if (write_trace) {
     trace->commit();

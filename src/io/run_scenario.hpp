@@ -24,6 +24,7 @@ struct RunReport {
   std::string status;        // summary status: completed, recovered, not_recovered, diverged, ...
   nlohmann::json summary;
   std::filesystem::path trace_file, summary_file;
+  std::vector<double> update_us;  // per-update solve times of a C/GMRES controller [us]
 };
 
 /// The yaw-rate reference (22) a run uses: the scenario's w3bar, or the Appendix B solution when

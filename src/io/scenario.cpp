@@ -150,6 +150,9 @@ ControllerSection read_controller(ObjectReader r, const model::AirframeParameter
     g.newton_tolerance = r.positive("newton_tolerance", g.newton_tolerance);
     g.newton_max_iterations = static_cast<int>(r.integer("newton_max_iterations", g.newton_max_iterations, 1, 100000));
     g.residual_limit = r.positive("residual_limit", g.residual_limit);
+    g.bounds = r.choice("bounds", g.bounds, {"dummy", "fischer_burmeister"});
+    g.fb_smoothing = r.positive("fb_smoothing", g.fb_smoothing);
+    g.preconditioner = r.choice("preconditioner", g.preconditioner, {"none", "stage_block"});
   }
   r.finish();
   return c;
@@ -288,7 +291,9 @@ json resolved_json(const Scenario& s) {
     const auto& g = c.cgmres;
     j["controller"].update({{"model", g.model}, {"N", g.N}, {"T_f", g.T_f}, {"alpha", g.alpha}, {"zeta", g.zeta},
                             {"kmax", g.kmax}, {"fd_step", g.fd_step}, {"newton_tolerance", g.newton_tolerance},
-                            {"newton_max_iterations", g.newton_max_iterations}, {"residual_limit", g.residual_limit}});
+                            {"newton_max_iterations", g.newton_max_iterations}, {"residual_limit", g.residual_limit},
+                            {"bounds", g.bounds}, {"fb_smoothing", g.fb_smoothing},
+                            {"preconditioner", g.preconditioner}});
   }
   const auto& k = s.cost;
   j["cost"] = {{"state_weights", arr(k.state_weights)}, {"terminal_state_weights", arr(k.terminal_state_weights)},

@@ -46,6 +46,9 @@ struct CgmresSection {
   double newton_tolerance = 1e-10;   // ||(17)|| at t = 0
   int newton_max_iterations = 50;
   double residual_limit = 1e3;       // ||F|| above this ends the run as diverged
+  std::string bounds = "dummy";      // "dummy" (the paper's (19)) | "fischer_burmeister"
+  double fb_smoothing = 0.01;        // eps of the smoothed Fischer-Burmeister bounds
+  std::string preconditioner = "none";  // "none" | "stage_block" (GMRES right preconditioner)
 };
 
 struct ControllerSection {

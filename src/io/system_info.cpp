@@ -21,6 +21,7 @@ nlohmann::json software_and_machine() {
   return {{"hexmpc_version", HEXMPC_VERSION},
           {"build_type", HEXMPC_BUILD_TYPE},
           {"compiler", HEXMPC_COMPILER},
+          {"cxx_flags", HEXMPC_CXX_FLAGS},
 #ifdef NDEBUG
           {"assertions", false},
 #else

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "model/errors.hpp"
 #include "model/rotors.hpp"
 #include "model/types.hpp"
 #include "ocp/cost_weights.hpp"
@@ -31,14 +32,18 @@ class Problem {
 
   /// Validates weights and references (ParameterError). Rotors stopped by `failure` leave U.
   Problem(const Model& model, const ThrustBounds& bounds, const model::RotorFailure& failure,
-          const CostWeights& weights, const References& references)
+          const CostWeights& weights, const References& references, const BoundSettings& bound_settings = {})
       : model_(model),
         bounds_(bounds),
+        bound_settings_(bound_settings),
         layout_(failure),
         weights_((validate(weights), weights)),
         references_((validate(references), references)),
         stage_state_cost_(weights.state, references),
         terminal_state_cost_(weights.terminal(), references) {
+    if (fb() && !(std::isfinite(bound_settings.fb_smoothing) && bound_settings.fb_smoothing > 0.0)) {
+      throw ParameterError("/fb_smoothing", "fb_smoothing must be positive and finite");
+    }
     for (int j = 0; j < layout_.working_count(); ++j) {
       const int r = layout_.rotor_index(j);
       r_[j] = weights.input[r];
@@ -49,6 +54,9 @@ class Problem {
 
   const Model& model() const { return model_; }
   const ThrustBounds& thrust_bounds() const { return bounds_; }
+  const BoundSettings& bound_settings() const { return bound_settings_; }
+  /// True for the Fischer-Burmeister bound formulation (stage [u, nu_lo, nu_hi]).
+  bool fb() const { return bound_settings_.formulation == BoundFormulation::fischer_burmeister; }
   const DecisionLayout& layout() const { return layout_; }
   const CostWeights& weights() const { return weights_; }
   const References& references() const { return references_; }
@@ -69,7 +77,8 @@ class Problem {
     const int nw = working_count();
     for (int j = 0; j < nw; ++j) {
       const double e = stage[j] - u_ref_[j];
-      cost += r_[j] * e * e - r_dummy_[j] * stage[nw + j];
+      cost += r_[j] * e * e;
+      if (!fb()) cost -= r_dummy_[j] * stage[nw + j];  // the dummy penalty of (21)
     }
     return cost;
   }
@@ -82,10 +91,13 @@ class Problem {
     terminal_state_cost_.gradient(x, p, out);
   }
 
-  /// C of (19) for the working rotors: out has nw entries.
+  /// C of (19) for the working rotors: out has nw entries. (dummy formulation; with
+  /// fischer_burmeister, the bound functions u - u_max <= 0 multiplied by nu_hi in H.)
   void constraints(const ConstStageRef& stage, StageRef out) const {
     const int nw = working_count();
-    for (int j = 0; j < nw; ++j) out[j] = bounds_.constraint(stage[j], stage[nw + j]);
+    for (int j = 0; j < nw; ++j) {
+      out[j] = fb() ? stage[j] - bounds_.u_max() : bounds_.constraint(stage[j], stage[nw + j]);
+    }
   }
 
   /// dC/d[u_w, u'_w] (19): nw x 2nw, diagonal in each block.
@@ -116,6 +128,15 @@ class Problem {
     Thrusts fu;
     const ModelStatus s = model_.f_u_transpose(x, layout_.thrusts(stage), lambda, fu);
     const int nw = working_count();
+    if (fb()) {
+      // H = L + lambda^T f + nu_lo (u_min - u) + nu_hi (u - u_max): [dH/du, dH/dnu_lo].
+      for (int j = 0; j < nw; ++j) {
+        const double u = stage[j], nu_lo = stage[nw + j], nu_hi = stage[2 * nw + j];
+        out[j] = 2.0 * r_[j] * (u - u_ref_[j]) + fu[layout_.rotor_index(j)] - nu_lo + nu_hi;
+        out[nw + j] = bounds_.u_min() - u;
+      }
+      return s;
+    }
     for (int j = 0; j < nw; ++j) {
       const double u = stage[j], ud = stage[nw + j], mu = stage[2 * nw + j];
       out[j] = 2.0 * r_[j] * (u - u_ref_[j]) + fu[layout_.rotor_index(j)] + mu * bounds_.constraint_u(u);
@@ -129,6 +150,15 @@ class Problem {
                                const Parameter& p, StageRef out) const {
     const int nw = working_count();
     const ModelStatus s = hamiltonian_u(x, lambda_next, stage, p, out.head(2 * nw));
+    if (fb()) {  // [dH/du; phi(nu_lo, u - u_min); phi(nu_hi, u_max - u)]
+      const double eps = bound_settings_.fb_smoothing;
+      for (int j = 0; j < nw; ++j) {
+        const double u = stage[j];
+        out[nw + j] = FischerBurmeister::at(stage[nw + j], u - bounds_.u_min(), eps).value;
+        out[2 * nw + j] = FischerBurmeister::at(stage[2 * nw + j], bounds_.u_max() - u, eps).value;
+      }
+      return s;
+    }
     constraints(stage, out.segment(2 * nw, nw));
     return s;
   }
@@ -138,6 +168,23 @@ class Problem {
   void optimality_stage_jacobian(const ConstStageRef& stage, StageMatrix& out) const {
     const int nw = working_count();
     out.setZero(3 * nw, 3 * nw);
+    if (fb()) {  // per rotor [[2r, -1, 1], [phi_b, phi_a, 0], [-phi_b, 0, phi_a]]
+      const double eps = bound_settings_.fb_smoothing;
+      for (int j = 0; j < nw; ++j) {
+        const double u = stage[j];
+        const int iu = j, il = nw + j, ih = 2 * nw + j;
+        const FischerBurmeister lo = FischerBurmeister::at(stage[il], u - bounds_.u_min(), eps);
+        const FischerBurmeister hi = FischerBurmeister::at(stage[ih], bounds_.u_max() - u, eps);
+        out(iu, iu) = 2.0 * r_[j];
+        out(iu, il) = -1.0;
+        out(iu, ih) = 1.0;
+        out(il, iu) = lo.d_b;
+        out(il, il) = lo.d_a;
+        out(ih, iu) = -hi.d_b;
+        out(ih, ih) = hi.d_a;
+      }
+      return;
+    }
     for (int j = 0; j < nw; ++j) {
       const double u = stage[j], ud = stage[nw + j], mu = stage[2 * nw + j];
       const int iu = j, id = nw + j, im = 2 * nw + j;
@@ -154,6 +201,15 @@ class Problem {
     const int nw = working_count();
     StageVector g(3 * nw);
     const double c = bounds_.center(), rho = bounds_.radius();
+    if (fb()) {  // u_ref in the inner 90%, nu on the central path nu * slack = eps^2
+      const double e2 = bound_settings_.fb_smoothing * bound_settings_.fb_smoothing;
+      for (int j = 0; j < nw; ++j) {
+        g[j] = c + std::clamp(u_ref_[j] - c, -0.9 * rho, 0.9 * rho);
+        g[nw + j] = e2 / (g[j] - bounds_.u_min());
+        g[2 * nw + j] = e2 / (bounds_.u_max() - g[j]);
+      }
+      return g;
+    }
     for (int j = 0; j < nw; ++j) {
       const double d = std::clamp(u_ref_[j] - c, -0.9 * rho, 0.9 * rho);
       g[j] = c + d;
@@ -166,6 +222,7 @@ class Problem {
  private:
   Model model_;
   ThrustBounds bounds_;
+  BoundSettings bound_settings_;
   DecisionLayout layout_;
   CostWeights weights_;
   References references_;

@@ -53,8 +53,9 @@ class CgmresController final : public CgmresControllerBase {
 
   CgmresController(const model::Airframe& airframe, const model::RotorFailure& failure,
                    const ocp::CostWeights& weights, const ocp::References& references,
-                   const solver::SolverSettings& settings, long expected_updates)
-      : problem_(Model(airframe), ocp::ThrustBounds(airframe), failure, weights, references),
+                   const solver::SolverSettings& settings, long expected_updates,
+                   const ocp::BoundSettings& bounds = {})
+      : problem_(Model(airframe), ocp::ThrustBounds(airframe), failure, weights, references, bounds),
         solver_(problem_, settings) {
     report_.model = std::string(Model::name);
     report_.decision_dimension = solver_.decision_dimension();
@@ -67,6 +68,12 @@ class CgmresController final : public CgmresControllerBase {
   ControlOutput control(double t, const State& measured) override {
     const typename Model::State x = to_model_state(measured);
     ControlOutput out;
+    if constexpr (std::is_same_v<Model, model::EulerModel>) {
+      if (std::abs(std::cos(x[Model::kAttitude + 1])) < std::abs(std::cos(closest_pitch_))) {
+        closest_pitch_ = x[Model::kAttitude + 1];
+        closest_pitch_t_ = t;
+      }
+    }
     if (!started_) {
       started_ = true;
       report_.initial = solver_.initialize(t, x);
@@ -97,12 +104,53 @@ class CgmresController final : public CgmresControllerBase {
       if (r.status == solver::UpdateStatus::residual_limit) {
         os << " (||F|| = " << r.optimality_error << " > residual_limit " << solver_.settings().residual_limit << ")";
       }
+      if constexpr (std::is_same_v<Model, model::EulerModel>) {
+        // Name the cause when the Euler-angle prediction ran into gimbal lock.
+        const auto [pitch, stage] = closest_predicted_pitch(t, x);
+        const double limit = std::sin(kEulerSingularMarginDeg * kPi / 180.0);
+        if (std::abs(std::cos(pitch)) < limit || std::abs(std::cos(closest_pitch_)) < limit) {
+          os << "; near the singularity of W(eta) (B.14) at pitch +-90 deg: the measured pitch reached "
+             << closest_pitch_ * 180.0 / kPi << " deg at t = " << closest_pitch_t_
+             << " s, the last prediction " << pitch * 180.0 / kPi << " deg at horizon stage " << stage
+             << " (1/cos(pitch) up to " << 1.0 / std::min(std::abs(std::cos(pitch)), std::abs(std::cos(closest_pitch_)))
+             << ")";
+          return fail(out, t, solver::UpdateStatus::model_singular, os.str());
+        }
+      }
       return fail(out, t, r.status, os.str());
     }
     return out;
   }
 
+  /// A failed Euler-model update is reported as singular, not merely diverged, when the measured
+  /// pitch during the run or the last prediction came this close to +-90 degrees, where
+  /// 1/cos(pitch) in W(eta)^-1 of (B.14) exceeds 11.5.
+  static constexpr double kEulerSingularMarginDeg = 5.0;
+
  private:
+  static constexpr double kPi = 3.14159265358979323846;
+
+  /// The predicted pitch closest to +-90 degrees along the horizon (12a) from x with the current U,
+  /// and its stage. Used only to explain a failure, so it may allocate nothing but costs a sweep.
+  std::pair<double, int> closest_predicted_pitch(double t, const typename Model::State& x0) const {
+    const int N = solver_.settings().N, m = problem_.stage_dimension();
+    const double dtau = solver_.horizon_length(t) / N;
+    typename Model::State x = x0, dx;
+    double worst = x[Model::kAttitude + 1];
+    int worst_stage = 0;
+    for (int i = 0; i < N; ++i) {
+      if (problem_.dynamics(x, solver_.decision().segment(i * m, m), dx) != model::ModelStatus::ok) {
+        return {x[Model::kAttitude + 1], i};
+      }
+      x += dtau * dx;
+      if (std::abs(std::cos(x[Model::kAttitude + 1])) < std::abs(std::cos(worst))) {
+        worst = x[Model::kAttitude + 1];
+        worst_stage = i + 1;
+      }
+    }
+    return {worst, worst_stage};
+  }
+
   static typename Model::State to_model_state(const State& xq) {
     if constexpr (std::is_same_v<Model, model::EulerModel>) {
       return model::to_euler_state(xq);
@@ -120,6 +168,7 @@ class CgmresController final : public CgmresControllerBase {
   Problem problem_;
   solver::CgmresSolver<Problem> solver_;
   bool started_ = false;
+  double closest_pitch_ = 0.0, closest_pitch_t_ = 0.0;  // Euler model: measured pitch nearest +-90 deg
 };
 
 }  // namespace hexmpc::sim

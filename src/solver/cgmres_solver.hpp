@@ -13,6 +13,8 @@
 #include <cmath>
 #include <vector>
 
+#include <Eigen/LU>
+
 #include "model/types.hpp"
 #include "ocp/decision_layout.hpp"
 #include "solver/gmres.hpp"
@@ -46,7 +48,12 @@ class CgmresSolver {
         lambdas_(nx, settings.N + 1),
         parameters_(settings.N + 1),
         parameters_shifted_(settings.N + 1),
-        gmres_(dim_, settings.kmax) {}
+        gmres_(dim_, settings.kmax),
+        y_(dim_),
+        z_(dim_),
+        blocks_(settings.preconditioner == Preconditioner::stage_block ? settings.N : 0, ocp::StageMatrix(m_, m_)),
+        lus_(settings.preconditioner == Preconditioner::stage_block ? settings.N : 0,
+             Eigen::PartialPivLU<ocp::StageMatrix>(m_)) {}
 
   /// Algorithm 1, step 1: Newton on (17) at T = 0, u_0(0) and mu_0(0) replicated over the
   /// horizon, U_dot = 0. T(t) of (16) counts from t0.
@@ -106,7 +113,19 @@ class CgmresSolver {
       }
       out = (out - F_shifted_) / h;
     };
-    result.gmres = gmres_.solve(product, b_, U_dot_);
+    if (settings_.preconditioner == Preconditioner::stage_block) {
+      factor_stage_blocks();
+      // Right preconditioning: y = M U_dot (warm start), solve (A M^-1) y = b, U_dot = M^-1 y.
+      for (int i = 0; i < settings_.N; ++i) y_.segment(i * m_, m_).noalias() = blocks_[i] * U_dot_.segment(i * m_, m_);
+      auto preconditioned = [&](const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Ref<Eigen::VectorXd> out) {
+        apply_inverse(v, z_);
+        product(z_, out);
+      };
+      result.gmres = gmres_.solve(preconditioned, b_, y_);
+      apply_inverse(y_, U_dot_);
+    } else {
+      result.gmres = gmres_.solve(product, b_, U_dot_);
+    }
     if (status != ModelStatus::ok) {
       result.status = UpdateStatus::model_singular;
       U_dot_.setZero();
@@ -187,6 +206,23 @@ class CgmresSolver {
     return ok ? ModelStatus::ok : ModelStatus::singular;
   }
 
+  /// The stage blocks dF_i/dU_i at the current U and their LU factors (stage_block).
+  void factor_stage_blocks() {
+    for (int i = 0; i < settings_.N; ++i) {
+      problem_.optimality_stage_jacobian(U_.segment(i * m_, m_), blocks_[i]);
+      lus_[i].compute(blocks_[i]);
+    }
+  }
+
+  /// out = M^-1 v, stage by stage.
+  void apply_inverse(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::VectorXd& out) {
+    for (int i = 0; i < settings_.N; ++i) {
+      stage_rhs_ = v.segment(i * m_, m_);
+      stage_sol_ = lus_[i].solve(stage_rhs_);
+      out.segment(i * m_, m_) = stage_sol_;
+    }
+  }
+
   UpdateResult& non_finite(UpdateResult& r, NonFiniteSource where, int stage) const {
     r.status = UpdateStatus::non_finite;
     r.non_finite = where;
@@ -221,6 +257,10 @@ class CgmresSolver {
   Eigen::Matrix<double, nx, Eigen::Dynamic> xs_, lambdas_;  // x_i, lambda_i of (12a)-(12c)
   std::vector<typename Problem::Parameter> parameters_, parameters_shifted_;
   MatrixFreeGmres gmres_;
+  Eigen::VectorXd y_, z_;                            // preconditioned unknown, M^-1 v
+  std::vector<ocp::StageMatrix> blocks_;             // dF_i/dU_i (stage_block only)
+  std::vector<Eigen::PartialPivLU<ocp::StageMatrix>> lus_;
+  ocp::StageVector stage_rhs_, stage_sol_;
 };
 
 }  // namespace hexmpc::solver

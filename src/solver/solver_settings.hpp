@@ -2,6 +2,13 @@
 // Settings of the C/GMRES method (Table 5 defaults) and of its Newton start-up (17).
 namespace hexmpc::solver {
 
+/// Right preconditioner of the GMRES solve of (15).
+///  - none: Ohtsuka's unpreconditioned form.
+///  - stage_block: M = blockdiag(dF_i/dU_i) over the horizon stages, each block the exact stage
+///    Jacobian for frozen x_i and lambda_{i+1} (Problem::optimality_stage_jacobian), LU-factored
+///    once per update. GMRES solves (A M^-1) y = b and U_dot = M^-1 y; the fixed point is the same.
+enum class Preconditioner { none, stage_block };
+
 struct SolverSettings {
   int N = 50;              // grid points on the horizon (Table 5)
   double Tf = 1.0;         // final horizon length T_f of (16) [s]
@@ -15,6 +22,7 @@ struct SolverSettings {
   /// An update whose ||F(U(t), x(t), t)||_2 exceeds this reports residual_limit. A run that
   /// tracks the optimum keeps ||F|| far below 1; 1e3 marks a run that has certainly left it.
   double residual_limit = 1e3;
+  Preconditioner preconditioner = Preconditioner::none;
 };
 
 /// Throws hexmpc::ParameterError naming the field ("/N", "/kmax", ...): N >= 1; Tf, alpha, zeta,

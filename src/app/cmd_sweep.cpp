@@ -1,0 +1,152 @@
+// hexmpc sweep: run a sweep file's runs in a thread pool, resumable, optionally one shard of N.
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdlib>
+#include <ostream>
+
+#include "app/commands.hpp"
+#include "app/exit_codes.hpp"
+#include "batch/expansion.hpp"
+#include "batch/sweep_runner.hpp"
+#include "batch/sweep_spec.hpp"
+#include "batch/thread_pool.hpp"
+#include "io/errors.hpp"
+
+namespace hexmpc::app {
+
+namespace {
+
+std::atomic<bool> g_sweep_interrupted{false};
+extern "C" void on_sweep_signal(int) { g_sweep_interrupted.store(true); }
+
+struct SweepArgs {
+  std::string spec, out, shard, traces = "none";
+  unsigned jobs = 0;
+  std::vector<std::string> ids;
+  bool list = false, quiet = false;
+};
+
+// "K/N" with 1 <= K <= N; empty: from SLURM_ARRAY_TASK_ID / _COUNT (/ _MIN) when set, else 1/1.
+bool parse_shard(const std::string& text, int& k, int& n, std::string& error) {
+  std::string s = text;
+  if (s.empty()) {
+    const char* id = std::getenv("SLURM_ARRAY_TASK_ID");
+    const char* count = std::getenv("SLURM_ARRAY_TASK_COUNT");
+    if (!id || !count) {
+      k = n = 1;
+      return true;
+    }
+    const char* min = std::getenv("SLURM_ARRAY_TASK_MIN");
+    try {
+      k = std::stoi(id) - (min ? std::stoi(min) : 0) + 1;
+      n = std::stoi(count);
+    } catch (const std::exception&) {
+      error = "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT are not integers";
+      return false;
+    }
+    s = std::to_string(k) + "/" + std::to_string(n);
+  }
+  const auto slash = s.find('/');
+  try {
+    std::size_t p1 = 0, p2 = 0;
+    if (slash == std::string::npos) throw std::invalid_argument(s);
+    k = std::stoi(s.substr(0, slash), &p1);
+    n = std::stoi(s.substr(slash + 1), &p2);
+    if (p1 != slash || p2 != s.size() - slash - 1) throw std::invalid_argument(s);
+  } catch (const std::exception&) {
+    error = "--shard expects K/N (1 <= K <= N), got \"" + s + "\"";
+    return false;
+  }
+  if (n < 1 || k < 1 || k > n) {
+    error = "--shard expects K/N with 1 <= K <= N, got \"" + s + "\"";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+void add_sweep_command(CLI::App& app, CommandContext& ctx) {
+  auto args = std::make_shared<SweepArgs>();
+  auto* sub = app.add_subcommand("sweep", "Run a sweep file's runs in parallel: DIR/results.csv, one row per run (resumable)");
+  sub->add_option("spec", args->spec, "Sweep JSON file (see docs/sweeps.md)")->required();
+  sub->add_option("--out,-o", args->out, "Output directory (required unless --list)");
+  sub->add_option("--jobs,-j", args->jobs, "Runs in parallel (default: the hardware threads)");
+  sub->add_option("--shard", args->shard,
+                  "Run only shard K of N (every N-th run), e.g. 2/8; default from SLURM_ARRAY_TASK_ID/COUNT, else 1/1");
+  sub->add_option("--id", args->ids, "Run only this run id (repeatable), e.g. one line of --list");
+  sub->add_option("--traces", args->traces, "Per-run DIR/runs/<id>/ trace.csv and summary.json: none, all or failed")
+      ->check(CLI::IsMember({"none", "all", "failed"}));
+  sub->add_flag("--list", args->list, "Print the run ids (of the shard), one per line, and run nothing");
+  sub->add_flag("--quiet,-q", args->quiet, "Print nothing on success");
+  sub->footer(kExitCodeHelp);
+  sub->callback([&ctx, args] {
+    ctx.action = [&ctx, args]() -> int {
+      int k = 1, n = 1;
+      std::string shard_error;
+      if (!parse_shard(args->shard, k, n, shard_error)) {
+        ctx.err << "hexmpc sweep: " << shard_error << "\n";
+        return kExitBadInput;
+      }
+      batch::SweepSpec spec;
+      batch::Expansion e;
+      try {
+        spec = batch::load_sweep_spec(args->spec);
+        e = batch::expand(spec);
+        if (args->list) {
+          for (const auto* r : batch::select_runs(e, k, n, args->ids)) ctx.out << r->id << "\n";
+          return kExitOk;
+        }
+      } catch (const io::InputError& err) {
+        ctx.err << "hexmpc sweep: " << err.what() << "\n";
+        return kExitBadInput;
+      }
+      if (args->out.empty()) {
+        ctx.err << "hexmpc sweep: --out DIR is required (unless --list)\n";
+        return kExitBadInput;
+      }
+      batch::SweepOptions o;
+      o.out_dir = args->out;
+      o.jobs = args->jobs ? args->jobs : batch::default_jobs();
+      o.shard_k = k;
+      o.shard_n = n;
+      o.only_ids = args->ids;
+      o.traces = args->traces == "all" ? batch::TraceMode::all
+                 : args->traces == "failed" ? batch::TraceMode::failed
+                                            : batch::TraceMode::none;
+      o.interrupt = &g_sweep_interrupted;
+      if (isatty(STDERR_FILENO)) o.progress = &ctx.err;
+      g_sweep_interrupted.store(false);
+      auto old_int = std::signal(SIGINT, on_sweep_signal);
+      auto old_term = std::signal(SIGTERM, on_sweep_signal);
+      batch::SweepReport rep;
+      int code = kExitOk;
+      try {
+        rep = batch::run_sweep(spec, e, o);
+      } catch (const io::InputError& err) {
+        ctx.err << "hexmpc sweep: " << err.what() << "\n";
+        code = kExitBadInput;
+      } catch (const io::OutputError& err) {
+        ctx.err << "hexmpc sweep: " << err.what() << "\n";
+        code = kExitIo;
+      }
+      std::signal(SIGINT, old_int);
+      std::signal(SIGTERM, old_term);
+      if (code != kExitOk) return code;
+      if (rep.interrupted) code = 128 + SIGINT;
+      if (!args->quiet || code != kExitOk) {
+        std::ostream& os = code == kExitOk ? ctx.out : ctx.err;
+        os << "sweep " << spec.name << ": " << rep.selected << " of " << rep.total << " runs in shard " << k << "/" << n
+           << ", " << rep.skipped << " already done, ran " << rep.ran << " (" << rep.failed << " failed, " << rep.errors
+           << " errors) on " << o.jobs << " jobs in " << rep.wall_s << " s (closed loops " << rep.run_wall_s << " s)";
+        if (rep.torn_line_dropped) os << "; a torn last line of results.csv was dropped (its run was re-run)";
+        if (rep.interrupted) os << "; interrupted: re-run the same command to resume";
+        os << "; results in " << rep.results_file.string() << "\n";
+      }
+      return code;
+    };
+  });
+}
+
+}  // namespace hexmpc::app

@@ -1,0 +1,193 @@
+#include "batch/expansion.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <map>
+
+#include "batch/run_id.hpp"
+#include "io/errors.hpp"
+
+namespace hexmpc::batch {
+
+using io::InputError;
+using nlohmann::json;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// A counter-based stream: draw j of (seed, axis, sample) is splitmix64 of their mix, so samples
+// are independent of how many others are drawn.
+class Stream {
+ public:
+  Stream(std::uint64_t seed, std::size_t axis, std::size_t k)
+      : state_(splitmix64(splitmix64(seed ^ 0x5eed5eed5eed5eedull) ^ splitmix64(axis + 1) * 31 ^ splitmix64(k + 0x1000000ull))) {}
+  double uniform01() {  // in [0, 1)
+    state_ = splitmix64(state_);
+    return static_cast<double>(state_ >> 11) * 0x1.0p-53;
+  }
+  double standard_normal() {  // Box-Muller, one of the pair
+    const double u1 = 1.0 - uniform01(), u2 = uniform01();
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
+  }
+
+ private:
+  std::uint64_t state_;
+};
+
+std::string cell(const json& v) {
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_number_float()) return format_number(v.get<double>());
+  return v.dump();
+}
+
+// Sets doc[pointer] = value. An element of an array that the document leaves to its default
+// (e.g. /cost/state_weights/10 when the file gives no state_weights) is set inside the resolved
+// default array, so single weights are addressable whatever the base spells out.
+void set_value(json& doc, const std::string& pointer, const json& value, const ScenarioSource& src) {
+  const json::json_pointer ptr(pointer);
+  const json::json_pointer parent = ptr.parent_pointer();
+  if (!parent.empty() && !doc.contains(parent)) {
+    const json resolved = io::parse_scenario(doc, src.file, src.base_dir).resolved;
+    if (resolved.contains(parent) && resolved.at(parent).is_array()) doc[parent] = resolved.at(parent);
+  }
+  if (pointer == "/initial_state/quaternion" && doc.contains("initial_state") && doc["initial_state"].is_object()) {
+    doc["initial_state"].erase("euler_angles");  // the swept quaternion replaces the file's attitude
+  }
+  io::apply_override(doc, pointer + "=" + value.dump(), src.file);
+}
+
+}  // namespace
+
+std::string format_number(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::vector<double> random_sample(const RandomAxis& a, std::uint64_t seed, std::size_t axis_index, std::size_t k) {
+  Stream s(seed, axis_index, k);
+  switch (a.distribution) {
+    case Distribution::uniform: return {a.min + (a.max - a.min) * s.uniform01()};
+    case Distribution::log_uniform: return {std::exp(std::log(a.min) + (std::log(a.max) - std::log(a.min)) * s.uniform01())};
+    case Distribution::normal: {
+      for (int tries = 0; tries < 100000; ++tries) {
+        const double v = a.mean + a.stddev * s.standard_normal();
+        if (!a.bounded || (v >= a.min && v <= a.max)) return {v};
+      }
+      throw InputError("", "", "normal distribution of axis \"" + a.name + "\": no sample inside [min, max] in 100000 draws");
+    }
+    case Distribution::unit_quaternion: {  // Shoemake's uniform random rotation, scalar first
+      const double u1 = s.uniform01(), u2 = s.uniform01(), u3 = s.uniform01();
+      const double a1 = std::sqrt(1.0 - u1), a2 = std::sqrt(u1);
+      return {a2 * std::cos(2 * kPi * u3), a1 * std::sin(2 * kPi * u2), a1 * std::cos(2 * kPi * u2), a2 * std::sin(2 * kPi * u3)};
+    }
+    case Distribution::uniform_ball: {  // direction from normals, radius r u^(1/d)
+      std::vector<double> v(static_cast<std::size_t>(a.dimension));
+      double n2 = 0;
+      while (n2 < 1e-24) {
+        n2 = 0;
+        for (auto& x : v) {
+          x = s.standard_normal();
+          n2 += x * x;
+        }
+      }
+      const double r = a.radius * std::pow(s.uniform01(), 1.0 / a.dimension) / std::sqrt(n2);
+      for (auto& x : v) x *= r;
+      return v;
+    }
+  }
+  return {};
+}
+
+std::vector<std::size_t> shard_indices(std::size_t runs, int k, int n) {
+  std::vector<std::size_t> out;
+  for (std::size_t i = static_cast<std::size_t>(k - 1); i < runs; i += static_cast<std::size_t>(n)) out.push_back(i);
+  return out;
+}
+
+Expansion expand(const SweepSpec& spec) {
+  Expansion e;
+  if (spec.scenario_axis) e.parameter_columns.push_back("scenario");
+  if (!spec.cases.empty()) e.parameter_columns.push_back("case");
+  for (const auto& a : spec.grid) e.parameter_columns.push_back(a.name);
+  for (const auto& a : spec.random) {
+    if (a.width() == 1) e.parameter_columns.push_back(a.name);
+    else
+      for (int i = 0; i < a.width(); ++i) e.parameter_columns.push_back(a.name + "/" + std::to_string(i));
+  }
+
+  // Random samples, drawn once and shared by every scenario, case and grid point.
+  std::vector<std::vector<std::vector<double>>> samples(static_cast<std::size_t>(spec.count));
+  for (std::size_t a = 0; a < spec.random.size(); ++a) {
+    try {
+      for (std::size_t k = 0; k < samples.size(); ++k) samples[k].push_back(random_sample(spec.random[a], spec.seed, a, k));
+    } catch (const InputError& err) {
+      throw InputError(spec.file, "/random/axes/" + std::to_string(a), err.message());
+    }
+  }
+
+  std::size_t grid_points = 1;
+  for (const auto& a : spec.grid) grid_points *= a.values.size();
+  const std::vector<int> cases = spec.cases.empty() ? std::vector<int>{0} : spec.cases;
+  const std::size_t random_points = spec.count > 0 ? static_cast<std::size_t>(spec.count) : 1;
+
+  std::map<std::string, std::size_t> seen;
+  for (const auto& src : spec.scenarios) {
+    for (int c : cases) {
+      for (std::size_t g = 0; g < grid_points; ++g) {
+        for (std::size_t k = 0; k < random_points; ++k) {
+          RunSpec run;
+          run.index = e.runs.size();
+          run.doc = src.doc;
+          std::string where;  // the swept values, for messages
+          try {
+            if (spec.scenario_axis) run.parameters.push_back(src.label);
+            if (c != 0) {
+              run.doc["failure"] = {{"case", c}};
+              run.parameters.push_back(std::to_string(c));
+            }
+            for (const auto& [ptr, value] : spec.set) set_value(run.doc, ptr, value, src);
+            std::size_t rest = g;
+            std::vector<std::size_t> pick(spec.grid.size());
+            for (std::size_t a = spec.grid.size(); a-- > 0;) {  // the last axis varies fastest
+              pick[a] = rest % spec.grid[a].values.size();
+              rest /= spec.grid[a].values.size();
+            }
+            for (std::size_t a = 0; a < spec.grid.size(); ++a) {
+              const json& v = spec.grid[a].values[pick[a]];
+              for (const auto& p : spec.grid[a].pointers) set_value(run.doc, p, v, src);
+              run.parameters.push_back(cell(v));
+              where += " " + spec.grid[a].name + "=" + v.dump();
+            }
+            for (std::size_t a = 0; a < spec.random.size() && spec.count > 0; ++a) {
+              const auto& vals = samples[k][a];
+              const json v = vals.size() == 1 ? json(vals[0]) : json(vals);
+              for (const auto& p : spec.random[a].pointers) set_value(run.doc, p, v, src);
+              for (double x : vals) run.parameters.push_back(format_number(x));
+            }
+            if (spec.count > 0) where += " sample " + std::to_string(k);
+            run.scenario = io::parse_scenario(run.doc, src.file, src.base_dir);
+          } catch (const InputError& err) {
+            std::string ctx = "run " + std::to_string(run.index) + " (scenario " + src.label;
+            if (c) ctx += ", case " + std::to_string(c);
+            throw InputError(spec.file, err.path(), err.message() + "; in " + ctx + where + ")");
+          }
+          run.id = hex16(fnv1a64(run.doc.dump()));
+          run.seed = run_seed(spec.seed, run.id);
+          const auto [it, fresh] = seen.emplace(run.id, run.index);
+          if (!fresh) {
+            throw InputError(spec.file, "", "runs " + std::to_string(it->second) + " and " + std::to_string(run.index) +
+                                                " resolve to the same scenario (id " + run.id + "): a value repeated on an axis?");
+          }
+          e.runs.push_back(std::move(run));
+        }
+      }
+    }
+  }
+  return e;
+}
+
+}  // namespace hexmpc::batch

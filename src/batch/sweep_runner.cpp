@@ -1,0 +1,144 @@
+#include "batch/sweep_runner.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <mutex>
+#include <set>
+#include <unordered_set>
+
+#include "batch/results_csv.hpp"
+#include "batch/thread_pool.hpp"
+#include "io/atomic_file.hpp"
+#include "io/errors.hpp"
+#include "io/run_scenario.hpp"
+
+namespace hexmpc::batch {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// DIR/sweep.json: what wrote here, so merge can count missing runs without the spec.
+void write_sweep_record(const SweepSpec& spec, const Expansion& e, const SweepOptions& o, std::size_t selected) {
+  nlohmann::json j = {{"sweep", spec.name},
+                      {"spec_file", spec.file},
+                      {"seed", spec.seed},
+                      {"total_runs", e.runs.size()},
+                      {"shard", {{"k", o.shard_k}, {"n", o.shard_n}}},
+                      {"runs_in_shard", selected},
+                      {"parameter_columns", e.parameter_columns}};
+  io::AtomicFile f(o.out_dir / "sweep.json");
+  f.stream() << j.dump(2) << '\n';
+  f.commit();
+}
+
+}  // namespace
+
+bool is_failure(const std::string& status) { return status != "completed" && status != "recovered"; }
+
+std::vector<const RunSpec*> select_runs(const Expansion& e, int k, int n, const std::vector<std::string>& only_ids) {
+  std::unordered_set<std::string> wanted(only_ids.begin(), only_ids.end());
+  if (!wanted.empty()) {
+    std::unordered_set<std::string> all;
+    for (const auto& r : e.runs) all.insert(r.id);
+    for (const auto& id : only_ids)
+      if (!all.count(id)) throw io::InputError("--id", "", "no run of this sweep has id " + id);
+  }
+  std::vector<const RunSpec*> out;
+  for (std::size_t i : shard_indices(e.runs.size(), k, n))
+    if (wanted.empty() || wanted.count(e.runs[i].id)) out.push_back(&e.runs[i]);
+  return out;
+}
+
+SweepReport run_sweep(const SweepSpec& spec, const Expansion& e, const SweepOptions& o) {
+  const auto t0 = Clock::now();
+  SweepReport rep;
+  rep.total = e.runs.size();
+  const auto selected = select_runs(e, o.shard_k, o.shard_n, o.only_ids);
+  rep.selected = selected.size();
+  io::ensure_directory(o.out_dir);
+  write_sweep_record(spec, e, o, selected.size());
+  rep.results_file = o.out_dir / "results.csv";
+  ResultsWriter writer(rep.results_file, results_header(e.parameter_columns));
+  rep.torn_line_dropped = writer.existing().torn_tail;
+
+  std::set<std::string> done;
+  for (const auto& row : writer.existing().rows) done.insert(row[0]);
+  std::vector<const RunSpec*> todo;
+  for (const RunSpec* r : selected) {
+    if (done.count(r->id)) ++rep.skipped;
+    else todo.push_back(r);
+  }
+  if (o.traces != TraceMode::none) io::ensure_directory(o.out_dir / "runs");
+
+  std::mutex m;  // guards the counters and the progress line
+  auto last_progress = Clock::now() - std::chrono::seconds(1);
+  auto show_progress = [&](bool final) {
+    if (!o.progress) return;
+    const auto now = Clock::now();
+    if (!final && now - last_progress < std::chrono::milliseconds(250)) return;
+    last_progress = now;
+    const double el = std::chrono::duration<double>(now - t0).count();
+    const double rate = el > 0 ? static_cast<double>(rep.ran) / el : 0.0;
+    const double eta = rate > 0 ? static_cast<double>(todo.size() - rep.ran) / rate : 0.0;
+    char line[200];
+    std::snprintf(line, sizeof line, "\rsweep %s: %zu/%zu done, %zu failed, %.2f runs/s, ETA %.0f s   ", spec.name.c_str(),
+                  rep.skipped + rep.ran, rep.selected, rep.failed, rate, eta);
+    *o.progress << line << (final ? "\n" : "") << std::flush;
+  };
+
+  parallel_for(todo.size(), o.jobs, [&](std::size_t i) {
+    if (o.interrupt && o.interrupt->load()) return;
+    const RunSpec& run = *todo[i];
+    const fs::path final_dir = o.out_dir / "runs" / run.id;
+    const fs::path work_dir = o.traces == TraceMode::failed ? o.out_dir / "runs" / ("." + run.id + ".partial") : final_dir;
+    std::string status, message;
+    nlohmann::json summary;
+    try {
+      io::RunOptions ro;
+      if (o.traces != TraceMode::none) ro.out_dir = work_dir;
+      ro.interrupt = o.interrupt;
+      io::RunReport r = io::run_scenario(run.scenario, ro);
+      status = r.status;
+      message = r.record.outcome.message;
+      summary = std::move(r.summary);
+    } catch (const io::InputError& err) {
+      status = "input_error", message = err.what();
+    } catch (const io::OutputError& err) {
+      status = "output_error", message = err.what();
+    } catch (const std::exception& err) {
+      status = "error", message = err.what();
+    }
+    std::error_code ec;
+    if (status == "interrupted") {  // not finished: no row, so a resume runs it again
+      if (o.traces == TraceMode::failed) fs::remove_all(work_dir, ec);
+      return;
+    }
+    if (o.traces == TraceMode::failed) {
+      if (is_failure(status)) {
+        fs::remove_all(final_dir, ec);
+        fs::rename(work_dir, final_dir, ec);
+      } else {
+        fs::remove_all(work_dir, ec);
+      }
+    }
+    std::vector<std::string> cells{run.id, std::to_string(run.seed)};
+    cells.insert(cells.end(), run.parameters.begin(), run.parameters.end());
+    const auto metrics = metric_cells(status, message, summary);
+    cells.insert(cells.end(), metrics.begin(), metrics.end());
+    writer.append(cells);
+    std::lock_guard<std::mutex> lock(m);
+    ++rep.ran;
+    if (is_failure(status)) ++rep.failed;
+    if (status == "input_error" || status == "output_error" || status == "error") ++rep.errors;
+    if (summary.contains(nlohmann::json::json_pointer("/timing/wall_s"))) rep.run_wall_s += summary["timing"]["wall_s"].get<double>();
+    show_progress(false);
+  });
+  rep.interrupted = o.interrupt && o.interrupt->load();
+  show_progress(true);
+  rep.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  return rep;
+}
+
+}  // namespace hexmpc::batch

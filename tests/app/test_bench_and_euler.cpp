@@ -1,0 +1,92 @@
+// The Euler-angle controller (issue 5): it hits the singularity from the paper's start and says so,
+// and recovers from a benign start; hexmpc bench times both models in one run.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "support/cli.hpp"
+
+namespace hexmpc::test {
+namespace {
+
+using nlohmann::json;
+
+TEST(EulerController, PaperStartEndsSingularWithTheTraceKept) {
+  const auto dir = scratch_dir();
+  const CliResult r = run_cli({"run", source_path("configs/paper/case1.json").string(), "--out", dir.string(),
+                               "--set", "/controller/model=euler"});
+  EXPECT_EQ(r.code, 3) << r.out << r.err;
+  const json s = json::parse(read_file(dir / "summary.json"));
+  EXPECT_EQ(s["status"], "singular");
+  const std::string msg = s["message"];
+  EXPECT_NE(msg.find("singularity of W(eta)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("measured pitch reached 88.3"), std::string::npos) << msg;  // the start, 1.6 deg from lock
+  EXPECT_EQ(s["controller"]["model"], "euler");
+  EXPECT_EQ(s["controller"]["decision_dimension"], 750);
+  // The trace is complete up to the failing sample and has no non-finite number in it.
+  std::ifstream in(dir / "trace.csv");
+  std::string line, last;
+  long rows = 0;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    last = line;
+    ++rows;
+    EXPECT_EQ(line.find("nan"), std::string::npos);
+    EXPECT_EQ(line.find("inf"), std::string::npos);
+  }
+  EXPECT_EQ(rows, s["ended_at"]["step"].get<long>() + 1);
+  EXPECT_DOUBLE_EQ(std::stod(last.substr(0, last.find(','))), s["ended_at"]["t"].get<double>());
+}
+
+TEST(EulerController, RecoversCase1FromATwentyDegreeTilt) {
+  const auto dir = scratch_dir();
+  write_file(dir / "s.json", R"({"failure": {"case": 1}, "controller": {"type": "cgmres", "model": "euler"},
+    "initial_state": {"velocity": [0, 0, 0], "angular_velocity": [0, 0, 0], "euler_angles": [0.349, 0, 0]},
+    "simulation": {"duration": 8}})");
+  const CliResult r = run_cli({"run", (dir / "s.json").string(), "--out", dir.string(), "--no-trace"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json s = json::parse(read_file(dir / "summary.json"));
+  EXPECT_EQ(s["status"], "recovered") << s["recovery"].dump();
+  EXPECT_LT(s["final"]["position_error"].get<double>(), 0.05);
+}
+
+TEST(BenchCommand, TimesBothModelsAndWritesCsvAndJson) {
+  const auto dir = scratch_dir();
+  write_file(dir / "s.json", R"({"failure": {"case": 1}, "controller": {"type": "cgmres"},
+    "initial_state": {"velocity": [0, 0, 0], "angular_velocity": [0, 0, 0], "euler_angles": [0.349, 0, 0]}})");
+  const CliResult r = run_cli({"bench", (dir / "s.json").string(), "--duration", "0.3", "--repeat", "2",
+                               "--warmup", "50", "--out", (dir / "b").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("quaternion"), std::string::npos);
+  EXPECT_NE(r.out.find("euler"), std::string::npos);
+  const json j = json::parse(read_file(dir / "b" / "bench.json"));
+  ASSERT_EQ(j["results"].size(), 2u);
+  for (const auto& row : j["results"]) {
+    EXPECT_EQ(row["runs"], 2);
+    EXPECT_EQ(row["updates_run"], 2 * 301);
+    EXPECT_EQ(row["updates_timed"], 2 * (301 - 50));
+    EXPECT_GT(row["median_us"].get<double>(), 0.0);
+    EXPECT_LE(row["median_us"].get<double>(), row["p99_us"].get<double>());
+    EXPECT_LE(row["p99_us"].get<double>(), row["max_us"].get<double>());
+    EXPECT_GT(row["ratio_quaternion_over_euler_median"].get<double>(), 0.0);
+  }
+  EXPECT_TRUE(j["software"].contains("cpu_model"));
+  EXPECT_TRUE(j["software"].contains("cxx_flags"));
+  const std::string csv = read_file(dir / "b" / "bench.csv");
+  EXPECT_EQ(csv.rfind("scenario,model,runs,statuses,updates,median_us", 0), 0u);
+}
+
+TEST(BenchCommand, RejectsBadInputBeforeTiming) {
+  const auto dir = scratch_dir();
+  CliResult r = run_cli({"bench", "--models", "quaternion,rodrigues", "--out", (dir / "b").string()});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("rodrigues"), std::string::npos);
+  write_file(dir / "open.json", R"({"controller": {"type": "open_loop"}})");
+  r = run_cli({"bench", (dir / "open.json").string(), "--out", (dir / "b").string()});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("/controller/type: expected \"cgmres\""), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "b"));
+}
+
+}  // namespace
+}  // namespace hexmpc::test
