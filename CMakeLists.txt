@@ -52,7 +52,8 @@ function(hexmpc_json_sources)
   endif()
 endfunction()
 file(GLOB_RECURSE HEXMPC_JSON_SOURCES CONFIGURE_DEPENDS src/io/*.cpp src/batch/*.cpp src/app/*.cpp
-  tests/io/*.cpp tests/app/*.cpp tests/batch/*.cpp tests/equilibrium/test_cmd_*.cpp)
+  tests/io/*.cpp tests/app/*.cpp tests/batch/*.cpp tests/integration/*.cpp
+  tests/equilibrium/test_cmd_*.cpp)
 hexmpc_json_sources(${HEXMPC_JSON_SOURCES})
 target_include_directories(hexmpc_core PUBLIC src)
 target_compile_definitions(hexmpc_core PUBLIC JSON_DIAGNOSTICS=1
@@ -83,7 +84,12 @@ if(HEXMPC_BUILD_TESTS)
   target_compile_definitions(hexmpc_tests PRIVATE
     HEXMPC_SOURCE_DIR="${CMAKE_SOURCE_DIR}" HEXMPC_BINARY="$<TARGET_FILE:hexmpc>")
   add_dependencies(hexmpc_tests hexmpc)
-  gtest_discover_tests(hexmpc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  # Fast unit tests carry the label "unit"; the 20 s closed-loop runs of tests/integration carry
+  # "long" (ctest -L unit runs only the fast ones, ctest -L long the others).
+  gtest_discover_tests(hexmpc_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-SevenCases/*" NO_PRETTY_VALUES
+    PROPERTIES LABELS unit)
+  gtest_discover_tests(hexmpc_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "SevenCases/*" TEST_SUFFIX ".long" NO_PRETTY_VALUES
+    PROPERTIES LABELS long TIMEOUT 900)
   add_test(NAME layering COMMAND bash ${CMAKE_SOURCE_DIR}/tests/layering.sh ${CMAKE_SOURCE_DIR}/src)
   set_tests_properties(layering PROPERTIES LABELS unit)
 endif()

@@ -81,6 +81,9 @@ void add_run_command(CLI::App& app, CommandContext& ctx) {
         std::ostream& o = code == kExitOk ? ctx.out : ctx.err;
         o << s.name << ": " << rep.status << " at t = " << rep.record.outcome.t << " s, final position error "
           << std::setprecision(4) << rep.record.metrics.final_position_error << " m";
+        if (rep.summary.contains("timing") && rep.summary["timing"].contains("update_us")) {
+          o << ", median update " << rep.summary["timing"]["update_us"]["median"].get<double>() << " us";
+        }
         if (!rep.record.outcome.message.empty()) o << " (" << rep.record.outcome.message << ")";
         o << "; wrote " << rep.summary_file.string();
         if (!rep.trace_file.empty()) o << " and " << rep.trace_file.string();
