@@ -40,8 +40,10 @@ struct Case {
   std::filesystem::path base_dir;
 };
 
-/// The default set: the paper's seven cases (Tables 1-5, u_max of Sec. 4.1) from a benign start,
-/// a 20 degree roll at rest, from which both attitude models can fly the whole run.
+/// The default set: the paper's seven cases (Tables 1-5, u_max of Sec. 4.1, kmax = 5, no
+/// preconditioner: the paper's solver) from a benign start, a 20 degree roll at rest, from which
+/// both attitude models can fly the whole run. Case 6 takes w3bar = -11.2 rad/s as its recommended
+/// config does (the Appendix B optimum, -56.6 rad/s, pins every rotor on a bound and diverges).
 std::vector<Case> default_cases() {
   std::vector<Case> out;
   for (int c = 1; c <= 7; ++c) {
@@ -51,6 +53,7 @@ std::vector<Case> default_cases() {
               {"initial_state",
                {{"velocity", {0, 0, 0}}, {"angular_velocity", {0, 0, 0}}, {"euler_angles", {0.349066, 0, 0}}}},
               {"controller", {{"type", "cgmres"}}}};
+    if (c == 6) d["cost"] = {{"yaw_rate_reference", {{"w3bar", -11.2}}}};
     out.push_back({"case" + std::to_string(c), d, "(built-in bench case " + std::to_string(c) + ")", "."});
   }
   return out;
