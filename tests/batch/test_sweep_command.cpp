@@ -4,6 +4,7 @@
 #include <set>
 
 #include "batch/results_csv.hpp"
+#include "batch/sweep_runner.hpp"
 #include "sweep_fixtures.hpp"
 
 namespace hexmpc::test {
@@ -159,6 +160,33 @@ TEST(MergeCommand, DetectsDuplicatesConflictsAndMissingRuns) {
   EXPECT_EQ(m.code, 2);
   EXPECT_NE(m.err.find("1 run ids with conflicting rows"), std::string::npos) << m.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "m3.csv"));
+}
+
+}  // namespace
+}  // namespace hexmpc::test
+
+namespace hexmpc::test {
+namespace {
+
+TEST(BatchRunner, InterruptedSweepWritesNoRowsAndResumes) {
+  const auto dir = scratch_dir();
+  write_file(dir / "spec.json", open_loop_spec());
+  const auto spec = batch::load_sweep_spec(dir / "spec.json");
+  const auto e = batch::expand(spec);
+  std::atomic<bool> stop{true};
+  batch::SweepOptions o;
+  o.out_dir = dir / "out";
+  o.jobs = 2;
+  o.interrupt = &stop;
+  const auto rep = batch::run_sweep(spec, e, o);
+  EXPECT_TRUE(rep.interrupted);
+  EXPECT_EQ(rep.ran, 0u);
+  EXPECT_EQ(batch::read_results(dir / "out/results.csv").rows.size(), 0u);
+  stop = false;
+  const auto again = batch::run_sweep(spec, e, o);
+  EXPECT_FALSE(again.interrupted);
+  EXPECT_EQ(again.ran, 6u);
+  EXPECT_EQ(batch::read_results(dir / "out/results.csv").rows.size(), 6u);
 }
 
 }  // namespace

@@ -9,7 +9,7 @@
 namespace hexmpc::test {
 namespace {
 
-bool slurm_answers() { return std::system("sinfo -h -t idle,mix -o %n 2>/dev/null | grep -q .") == 0; }
+bool slurm_answers() { return std::system("timeout 3 sinfo -h -t idle,mix -o %n 2>/dev/null | grep -q .") == 0; }
 
 TEST(SweepSlurm, JobArrayShardsMergeToTheInProcessSweep) {
   if (!slurm_answers()) GTEST_SKIP() << "no Slurm controller with an idle node answers (see docs/sweeps.md)";
