@@ -69,10 +69,7 @@ std::vector<std::string> split_list(const std::string& s) {
 
 double quantile(std::vector<double>& v, double p) {
   std::sort(v.begin(), v.end());
-  const double pos = p * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const auto hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+  return io::quantile_of_sorted(v, p);
 }
 
 struct Cell {

@@ -115,15 +115,17 @@ json vec(const double* p, int n) {
 
 }  // namespace
 
+double quantile_of_sorted(const std::vector<double>& sorted, double p) {
+  const double pos = p * static_cast<double>(sorted.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const auto hi = std::min(lo + 1, sorted.size() - 1);
+  return sorted[lo] + (pos - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
+}
+
 json timing_statistics(std::vector<double> us) {
   if (us.empty()) return {{"count", 0}};
   std::sort(us.begin(), us.end());
-  auto q = [&](double p) {
-    const double pos = p * static_cast<double>(us.size() - 1);
-    const auto lo = static_cast<std::size_t>(std::floor(pos));
-    const auto hi = std::min(lo + 1, us.size() - 1);
-    return us[lo] + (pos - static_cast<double>(lo)) * (us[hi] - us[lo]);
-  };
+  auto q = [&](double p) { return quantile_of_sorted(us, p); };
   double sum = 0.0;
   for (double v : us) sum += v;
   return {{"count", us.size()}, {"mean", sum / static_cast<double>(us.size())}, {"median", q(0.5)},

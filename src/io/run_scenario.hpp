@@ -39,6 +39,9 @@ ResolvedYawRate resolve_yaw_rate(const Scenario& s);
 /// The controller a scenario names. Throws InputError when its settings are invalid.
 std::unique_ptr<sim::Controller> make_controller(const Scenario& s, const ResolvedYawRate& yaw);
 
+/// The p-quantile (0..1) of sorted, non-empty values, interpolated linearly between ranks.
+double quantile_of_sorted(const std::vector<double>& sorted, double p);
+
 /// mean, median, p99 and max of per-update times [us].
 nlohmann::json timing_statistics(std::vector<double> us);
 
