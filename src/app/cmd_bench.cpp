@@ -40,10 +40,10 @@ struct Case {
   std::filesystem::path base_dir;
 };
 
-/// The default set: the paper's seven cases (Tables 1-5, u_max of Sec. 4.1, kmax = 5, no
-/// preconditioner: the paper's solver) from a benign start, a 20 degree roll at rest, from which
-/// both attitude models can fly the whole run. Case 6 takes w3bar = -11.2 rad/s as its recommended
-/// config does (the Appendix B optimum, -56.6 rad/s, pins every rotor on a bound and diverges).
+/// The default set: the paper's seven cases (Tables 1-5, u_max of Sec. 4.1, N = 50, kmax = 5) with
+/// the recommended configs' preconditioned GMRES, from a benign start (a 20 degree roll at rest;
+/// case 7 level at rest, as in the paper), so that both attitude models can fly the whole run.
+/// Case 6 takes w3bar = -11.2 rad/s as its recommended config does.
 std::vector<Case> default_cases() {
   std::vector<Case> out;
   for (int c = 1; c <= 7; ++c) {
@@ -52,8 +52,9 @@ std::vector<Case> default_cases() {
               {"airframe", {{"u_max", c >= 4 ? 12.0 : 6.0}}},
               {"initial_state",
                {{"velocity", {0, 0, 0}}, {"angular_velocity", {0, 0, 0}}, {"euler_angles", {0.349066, 0, 0}}}},
-              {"controller", {{"type", "cgmres"}}}};
+              {"controller", {{"type", "cgmres"}, {"preconditioner", "stage_block"}}}};
     if (c == 6) d["cost"] = {{"yaw_rate_reference", {{"w3bar", -11.2}}}};
+    if (c == 7) d["initial_state"]["euler_angles"] = {0, 0, 0};
     out.push_back({"case" + std::to_string(c), d, "(built-in bench case " + std::to_string(c) + ")", "."});
   }
   return out;
@@ -88,7 +89,8 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
       "Time every C/GMRES update in closed loop (steady clock, update() only, plant excluded), for each "
       "scenario and attitude model; prints a table and writes bench.csv and bench.json");
   sub->add_option("scenarios", a->scenarios,
-                  "Scenario files (default: the paper's seven cases from a 20 degree roll at rest)");
+                  "Scenario files (default: the paper's seven cases, preconditioned GMRES, from a 20 degree roll at rest; case 7 "
+                  "level)");
   sub->add_option("--models", a->models, "Comma-separated attitude models")->capture_default_str();
   sub->add_option("--repeat,-r", a->repeat, "Runs per scenario and model, interleaved")->capture_default_str()
       ->check(CLI::Range(1, 1000));
