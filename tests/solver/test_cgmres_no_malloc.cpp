@@ -95,11 +95,11 @@ TEST(CgmresNoMalloc, PositiveControlCatchesAllocations) {
   }
 }
 
-TEST(CgmresNoMalloc, UpdateDoesNotAllocate) {
+/// Runs 20 updates along a closed loop with both allocation checks armed around update().
+void expect_updates_do_not_allocate(const ocp::BoundSettings& bounds, const solver::SolverSettings& s) {
   const model::Airframe a;
   const ocp::Problem<NoMallocModel> problem(NoMallocModel{a}, ocp::ThrustBounds{a}, model::RotorFailure::paper_case(1),
-                                            test::paper_case1_weights(), test::paper_case1_references(a));
-  solver::SolverSettings s;  // Table 5: N = 50, kmax = 5
+                                            test::paper_case1_weights(), test::paper_case1_references(a), bounds);
   solver::CgmresSolver<ocp::Problem<NoMallocModel>> solver(problem, s);
   NoMallocModel::State x = test::paper_initial_state();
   solver.initialize(0.0, x);
@@ -122,35 +122,23 @@ TEST(CgmresNoMalloc, UpdateDoesNotAllocate) {
   EXPECT_EQ(new_calls, 0);
 }
 
-// The same with the stage-block preconditioner and the Fischer-Burmeister bounds.
-TEST(CgmresNoMalloc, PreconditionedFischerBurmeisterUpdateDoesNotAllocate) {
-  const model::Airframe a;
-  ocp::BoundSettings b;
-  b.formulation = ocp::BoundFormulation::fischer_burmeister;
-  const ocp::Problem<NoMallocModel> problem(NoMallocModel{a}, ocp::ThrustBounds{a}, model::RotorFailure::paper_case(1),
-                                            test::paper_case1_weights(), test::paper_case1_references(a), b);
+TEST(CgmresNoMalloc, UpdateDoesNotAllocate) {
+  expect_updates_do_not_allocate({}, solver::SolverSettings{});  // Table 5: N = 50, kmax = 5
+}
+
+// The recommended configs' setting: the stage-block preconditioner with the paper's dummy bounds.
+TEST(CgmresNoMalloc, PreconditionedUpdateDoesNotAllocate) {
   solver::SolverSettings s;
   s.preconditioner = solver::Preconditioner::stage_block;
-  solver::CgmresSolver<ocp::Problem<NoMallocModel>> solver(problem, s);
-  NoMallocModel::State x = test::paper_initial_state();
-  solver.initialize(0.0, x);
-  const NoMallocModel plant(a);
-  int eigen_failures = 0, new_calls = 0;
-  for (int k = 0; k < 20; ++k) {
-    solver::UpdateResult r;
-    {
-      Armed armed;
-      r = solver.update(k * s.dt, x);
-      eigen_failures += g_eigen_assert_failures;
-      new_calls += g_new_calls;
-    }
-    ASSERT_EQ(r.status, solver::UpdateStatus::ok);
-    NoMallocModel::State dx;
-    plant.f(x, solver.control(), dx);
-    x += s.dt * dx;
-  }
-  EXPECT_EQ(eigen_failures, 0);
-  EXPECT_EQ(new_calls, 0);
+  expect_updates_do_not_allocate({}, s);
+}
+
+TEST(CgmresNoMalloc, PreconditionedFischerBurmeisterUpdateDoesNotAllocate) {
+  ocp::BoundSettings b;
+  b.formulation = ocp::BoundFormulation::fischer_burmeister;
+  solver::SolverSettings s;
+  s.preconditioner = solver::Preconditioner::stage_block;
+  expect_updates_do_not_allocate(b, s);
 }
 
 }  // namespace
