@@ -32,7 +32,8 @@ TEST(Airframe, TorqueEqualsArmCrossThrustForEachRotor) {
 }
 
 TEST(Airframe, InertiaHasPaperProductsAsEntries) {
-  const Mat3& I = Airframe().inertia();
+  const Airframe a;
+  const Mat3& I = a.inertia();
   EXPECT_DOUBLE_EQ(I(0, 0), 0.0366);
   EXPECT_DOUBLE_EQ(I(1, 1), 0.0327);
   EXPECT_DOUBLE_EQ(I(2, 2), 0.0187);
@@ -41,7 +42,7 @@ TEST(Airframe, InertiaHasPaperProductsAsEntries) {
   EXPECT_DOUBLE_EQ(I(0, 2), 0.0065);
   EXPECT_DOUBLE_EQ(I(2, 0), 0.0065);
   EXPECT_DOUBLE_EQ(I(0, 1), 0.0);
-  EXPECT_LT((Airframe().inertia_inverse() * I - Mat3::Identity()).norm(), 1e-12);
+  EXPECT_LT((a.inertia_inverse() * I - Mat3::Identity()).norm(), 1e-12);
 }
 
 TEST(Airframe, DragIsYawOnly) {
