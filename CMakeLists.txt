@@ -13,6 +13,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(HEXMPC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HEXMPC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HEXMPC_BUILD_BENCH "Build the Google Benchmark microbenchmarks" ON)
+option(HEXMPC_FUZZ "Build the libFuzzer target hexmpc_fuzz_scenario, everything with ASan and UBSan (clang only)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
@@ -34,6 +35,14 @@ set(HEXMPC_EXTRA_FLAGS "-Wall -Wextra")
 if(HEXMPC_SANITIZE)
   string(APPEND HEXMPC_EXTRA_FLAGS " -fsanitize=address,undefined")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(HEXMPC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HEXMPC_FUZZ needs clang and libFuzzer: -DCMAKE_CXX_COMPILER=clang++-14 (scripts/setup.sh installs them)")
+  endif()
+  string(APPEND HEXMPC_EXTRA_FLAGS " -fsanitize=fuzzer-no-link,address,undefined")
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -68,6 +77,7 @@ file(GLOB HEXMPC_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 list(FILTER HEXMPC_APP_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
 add_library(hexmpc_app STATIC ${HEXMPC_APP_SOURCES})
 target_link_libraries(hexmpc_app PUBLIC hexmpc_core CLI11::CLI11)
+target_compile_definitions(hexmpc_app PRIVATE HEXMPC_SOURCE_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")  # run --plot
 
 add_executable(hexmpc src/app/main.cpp)
 target_link_libraries(hexmpc PRIVATE hexmpc_app)
@@ -84,14 +94,21 @@ if(HEXMPC_BUILD_TESTS)
   target_compile_definitions(hexmpc_tests PRIVATE
     HEXMPC_SOURCE_DIR="${CMAKE_SOURCE_DIR}" HEXMPC_BINARY="$<TARGET_FILE:hexmpc>")
   add_dependencies(hexmpc_tests hexmpc)
-  # Fast unit tests carry the label "unit"; the 20 s closed-loop runs of tests/integration carry
-  # "long" (ctest -L unit runs only the fast ones, ctest -L long the others).
-  gtest_discover_tests(hexmpc_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-SevenCases/*" NO_PRETTY_VALUES
+  # Fast unit tests carry the label "unit"; the closed-loop runs of tests/integration (the seven
+  # cases, 20 s each, and the Sec. 5 experiment, 16 s each) carry "long" (ctest -L unit runs only
+  # the fast ones, ctest -L long the others).
+  gtest_discover_tests(hexmpc_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-SevenCases/*:Experiment/*" NO_PRETTY_VALUES
     PROPERTIES LABELS unit)
-  gtest_discover_tests(hexmpc_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "SevenCases/*" TEST_SUFFIX ".long" NO_PRETTY_VALUES
-    PROPERTIES LABELS long TIMEOUT 900)
+  gtest_discover_tests(hexmpc_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "SevenCases/*:Experiment/*" TEST_SUFFIX ".long"
+    NO_PRETTY_VALUES PROPERTIES LABELS long TIMEOUT 900)
   add_test(NAME layering COMMAND bash ${CMAKE_SOURCE_DIR}/tests/layering.sh ${CMAKE_SOURCE_DIR}/src)
   set_tests_properties(layering PROPERTIES LABELS unit)
+  # Figures and the paper report (scripts/): skipped (77) only without python3 + numpy + matplotlib.
+  add_test(NAME plot_scripts COMMAND bash ${CMAKE_SOURCE_DIR}/tests/scripts/python_test.sh
+    ${CMAKE_SOURCE_DIR}/tests/scripts/test_plot_scripts.py ${CMAKE_SOURCE_DIR} $<TARGET_FILE:hexmpc>)
+  add_test(NAME reproduce_paper_quick COMMAND bash ${CMAKE_SOURCE_DIR}/tests/scripts/test_reproduce_quick.sh
+    ${CMAKE_SOURCE_DIR} $<TARGET_FILE:hexmpc> ${CMAKE_BINARY_DIR}/reproduce-quick)
+  set_tests_properties(plot_scripts reproduce_paper_quick PROPERTIES LABELS unit SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
 
 if(HEXMPC_BUILD_BENCH)
@@ -101,4 +118,12 @@ if(HEXMPC_BUILD_BENCH)
     add_executable(hexmpc_microbench ${HEXMPC_BENCH_SOURCES})
     target_link_libraries(hexmpc_microbench PRIVATE hexmpc_core benchmark::benchmark)
   endif()
+endif()
+
+# libFuzzer: scenario and sweep parsing and validation (fuzz/README.md; scripts/ci-sanitize.sh runs it).
+if(HEXMPC_FUZZ)
+  add_executable(hexmpc_fuzz_scenario fuzz/fuzz_scenario.cpp)
+  target_link_libraries(hexmpc_fuzz_scenario PRIVATE hexmpc_core)
+  target_compile_definitions(hexmpc_fuzz_scenario PRIVATE HEXMPC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_link_options(hexmpc_fuzz_scenario PRIVATE -fsanitize=fuzzer)
 endif()

@@ -13,6 +13,10 @@ packages=(
   libgtest-dev         # GoogleTest
   libbenchmark-dev     # Google Benchmark
   parallel             # GNU parallel: the sharded-sweep test (tests/batch) and docs/sweeps.md
+  clang-14             # clang and libFuzzer's runtime: the fuzz target (scripts/ci-sanitize.sh, fuzz/)
+  libclang-rt-14-dev
+  python3-matplotlib   # figures: scripts/plot_*.py and scripts/reproduce_paper.sh
+  python3-numpy
 )
 
 missing=()

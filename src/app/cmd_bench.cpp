@@ -218,6 +218,13 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
                       {"mean_us", mean}, {"p99_us", p99}, {"max_us", mx}, {"updates_per_s", 1e6 / mean},
                       {"realtime_margin_p99", margin}, {"dt", c.dt}};
           if (std::isfinite(ratio)) row["ratio_quaternion_over_euler_median"] = ratio;
+          // The distribution, for plots (scripts/plot_bench.py): quantiles of the timed updates.
+          json qp = json::array(), qv = json::array();
+          for (double p : {0.0, 0.001, 0.01, 0.05, 0.1, 0.25, 0.5, 0.75, 0.9, 0.95, 0.99, 0.999, 1.0}) {
+            qp.push_back(p);
+            qv.push_back(io::quantile_of_sorted(c.us, p));
+          }
+          row["quantiles_us"] = {{"p", qp}, {"us", qv}};
           results.push_back(row);
         }
       }

@@ -1,11 +1,14 @@
 // hexmpc run / hexmpc validate.
 #include <csignal>
+#include <cstdlib>
 #include <iomanip>
 #include <ostream>
+#include <sys/wait.h>
 
 #include "app/commands.hpp"
 #include "app/exit_codes.hpp"
 #include "io/errors.hpp"
+#include "io/resource_limits.hpp"
 #include "io/run_scenario.hpp"
 #include "io/scenario.hpp"
 
@@ -14,7 +17,11 @@ namespace hexmpc::app {
 namespace {
 
 std::atomic<bool> g_interrupted{false};
-extern "C" void on_signal(int) { g_interrupted.store(true); }
+std::atomic<int> g_signal{0};  // the signal that interrupted the run (SIGINT or SIGTERM)
+extern "C" void on_signal(int sig) {
+  g_signal.store(sig);
+  g_interrupted.store(true);
+}
 
 struct RunArgs {
   std::string scenario;
@@ -22,13 +29,56 @@ struct RunArgs {
   std::vector<std::string> sets;
   bool no_trace = false;
   bool quiet = false;
+  bool plot = false;
+  bool allow_large = false;
 };
 
 int exit_code_for(const std::string& status) {
   if (status == "diverged" || status == "singular") return kExitNumerical;
   if (status == "integrator_failed") return kExitIntegrator;
-  if (status == "interrupted") return 128 + SIGINT;
+  if (status == "interrupted") return g_signal.load() == SIGTERM ? kExitTerminated : kExitInterrupted;
   return kExitOk;
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+/// --plot: scripts/plot_trace.py on the trace just written. The script is $HEXMPC_PLOT_SCRIPT, or
+/// ../scripts/plot_trace.py beside the executable's directory, or the source tree's (compile time);
+/// the interpreter $HEXMPC_PYTHON or python3. A failure only warns: the run's outputs are written.
+void plot_trace(const std::filesystem::path& trace, const std::filesystem::path& dir, bool quiet, std::ostream& err) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> candidates;
+  if (const char* e = std::getenv("HEXMPC_PLOT_SCRIPT")) candidates.emplace_back(e);
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) candidates.push_back(exe.parent_path().parent_path() / "scripts" / "plot_trace.py");
+#ifdef HEXMPC_SOURCE_SCRIPTS_DIR
+  candidates.push_back(fs::path(HEXMPC_SOURCE_SCRIPTS_DIR) / "plot_trace.py");
+#endif
+  fs::path script;
+  for (const auto& c : candidates) {
+    if (fs::is_regular_file(c, ec)) {
+      script = c;
+      break;
+    }
+  }
+  if (script.empty()) {
+    err << "hexmpc run: warning: --plot: scripts/plot_trace.py not found (set HEXMPC_PLOT_SCRIPT); no figures\n";
+    return;
+  }
+  const char* py = std::getenv("HEXMPC_PYTHON");
+  const std::string cmd = shell_quote(py && *py ? py : "python3") + " " + shell_quote(script.string()) + " " +
+                          shell_quote(trace.string()) + " --out " + shell_quote(dir.string()) + (quiet ? " --quiet" : "");
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) {
+    err << "hexmpc run: warning: --plot: " << cmd << " failed ("
+        << (rc != -1 && WIFEXITED(rc) ? "exit code " + std::to_string(WEXITSTATUS(rc)) : std::string("not run"))
+        << "); the trace and summary are written\n";
+  }
 }
 
 }  // namespace
@@ -43,6 +93,10 @@ void add_run_command(CLI::App& app, CommandContext& ctx) {
                   "or a plain string)");
   sub->add_flag("--no-trace", args->no_trace, "Write only summary.json");
   sub->add_flag("--quiet,-q", args->quiet, "Print nothing on success");
+  sub->add_flag("--plot", args->plot,
+                "Then draw the trace with scripts/plot_trace.py (python3 with matplotlib); a failure only warns");
+  sub->add_flag("--allow-large", args->allow_large,
+                "Run even when the trace or the controller's memory would exceed the limits (README: Limits)");
   sub->footer(kExitCodeHelp);
   sub->callback([&ctx, args] {
     ctx.action = [&ctx, args]() -> int {
@@ -53,11 +107,17 @@ void add_run_command(CLI::App& app, CommandContext& ctx) {
         ctx.err << "hexmpc run: " << e.what() << "\n";
         return kExitBadInput;
       }
+      if (const std::string refused = io::check_run(s, io::estimate_run(s, !args->no_trace), {}, args->allow_large);
+          !refused.empty()) {
+        ctx.err << "hexmpc run: " << args->scenario << ": refused: " << refused << "\n";
+        return kExitBadInput;
+      }
       io::RunOptions opt;
       opt.out_dir = args->out.empty() ? std::filesystem::path("out") / s.name : std::filesystem::path(args->out);
       opt.write_trace = !args->no_trace;
       opt.interrupt = &g_interrupted;
       g_interrupted.store(false);
+      g_signal.store(0);
       auto old_int = std::signal(SIGINT, on_signal);
       auto old_term = std::signal(SIGTERM, on_signal);
       io::RunReport rep;
@@ -85,9 +145,18 @@ void add_run_command(CLI::App& app, CommandContext& ctx) {
           o << ", median update " << rep.summary["timing"]["update_us"]["median"].get<double>() << " us";
         }
         if (!rep.record.outcome.message.empty()) o << " (" << rep.record.outcome.message << ")";
+        if (rep.status == "interrupted") o << " [" << (g_signal.load() == SIGTERM ? "SIGTERM" : "SIGINT") << "]";
         o << "; wrote " << rep.summary_file.string();
         if (!rep.trace_file.empty()) o << " and " << rep.trace_file.string();
         o << "\n";
+      }
+      if (args->plot && rep.status != "interrupted") {
+        if (rep.trace_file.empty()) {
+          ctx.err << "hexmpc run: warning: --plot: no trace was written; no figures\n";
+        } else {
+          ctx.out.flush();  // our line first, then the script's
+          plot_trace(rep.trace_file, rep.trace_file.parent_path(), args->quiet, ctx.err);
+        }
       }
       return code;
     };

@@ -1,6 +1,7 @@
 // hexmpc sweep: run a sweep file's runs in a thread pool, resumable, optionally one shard of N.
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdlib>
 #include <ostream>
@@ -12,20 +13,41 @@
 #include "batch/sweep_spec.hpp"
 #include "batch/thread_pool.hpp"
 #include "io/errors.hpp"
+#include "io/resource_limits.hpp"
 
 namespace hexmpc::app {
 
 namespace {
 
 std::atomic<bool> g_sweep_interrupted{false};
-extern "C" void on_sweep_signal(int) { g_sweep_interrupted.store(true); }
+std::atomic<int> g_sweep_signal{0};  // SIGINT or SIGTERM: exit code 130 or 143
+extern "C" void on_sweep_signal(int sig) {
+  g_sweep_signal.store(sig);
+  g_sweep_interrupted.store(true);
+}
 
 struct SweepArgs {
   std::string spec, out, shard, traces = "none";
   unsigned jobs = 0;
   std::vector<std::string> ids;
-  bool list = false, quiet = false;
+  bool list = false, quiet = false, allow_large = false;
 };
+
+// "" or why the sweep is refused: too many runs, too many trace bytes for --traces all/failed
+// (failed counted as if every run failed), or too much memory for the runs in parallel.
+std::string check_sweep_limits(const std::vector<const batch::RunSpec*>& runs, batch::TraceMode traces, unsigned jobs,
+                               bool allow_large) {
+  double trace_bytes = 0, largest_memory = 0;
+  for (const auto* r : runs) {
+    const io::ResourceEstimate e = io::estimate_run(r->scenario, traces != batch::TraceMode::none);
+    const std::string refused = io::check_run(r->scenario, e, {}, allow_large);
+    if (!refused.empty()) return "run " + r->id + ": " + refused;
+    trace_bytes += e.trace_bytes;
+    largest_memory = std::max(largest_memory, e.memory_bytes);
+  }
+  const double parallel = static_cast<double>(std::min<std::size_t>(std::max(1u, jobs), std::max<std::size_t>(1, runs.size())));
+  return io::check_sweep(static_cast<double>(runs.size()), trace_bytes, largest_memory * parallel, {}, allow_large);
+}
 
 // "K/N" with 1 <= K <= N; empty: from SLURM_ARRAY_TASK_ID / _COUNT (/ _MIN) when set, else 1/1.
 bool parse_shard(const std::string& text, int& k, int& n, std::string& error) {
@@ -80,6 +102,8 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
       ->check(CLI::IsMember({"none", "all", "failed"}));
   sub->add_flag("--list", args->list, "Print the run ids (of the shard), one per line, and run nothing");
   sub->add_flag("--quiet,-q", args->quiet, "Print nothing on success");
+  sub->add_flag("--allow-large", args->allow_large,
+                "Run even when the runs, their traces or their memory exceed the limits (README: Limits)");
   sub->footer(kExitCodeHelp);
   sub->callback([&ctx, args] {
     ctx.action = [&ctx, args]() -> int {
@@ -93,6 +117,10 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
       batch::Expansion e;
       try {
         spec = batch::load_sweep_spec(args->spec);
+        if (const std::string refused = io::check_sweep(batch::count_runs(spec), 0, 0, {}, args->allow_large); !refused.empty()) {
+          ctx.err << "hexmpc sweep: " << args->spec << ": refused: " << refused << "\n";
+          return kExitBadInput;
+        }
         e = batch::expand(spec);
         if (args->list) {
           for (const auto* r : batch::select_runs(e, k, n, args->ids)) ctx.out << r->id << "\n";
@@ -115,9 +143,23 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
       o.traces = args->traces == "all" ? batch::TraceMode::all
                  : args->traces == "failed" ? batch::TraceMode::failed
                                             : batch::TraceMode::none;
+      {
+        std::vector<const batch::RunSpec*> selected;
+        try {
+          selected = batch::select_runs(e, k, n, args->ids);
+        } catch (const io::InputError& err) {
+          ctx.err << "hexmpc sweep: " << err.what() << "\n";
+          return kExitBadInput;
+        }
+        if (const std::string refused = check_sweep_limits(selected, o.traces, o.jobs, args->allow_large); !refused.empty()) {
+          ctx.err << "hexmpc sweep: " << args->spec << ": refused: " << refused << "\n";
+          return kExitBadInput;
+        }
+      }
       o.interrupt = &g_sweep_interrupted;
       if (isatty(STDERR_FILENO)) o.progress = &ctx.err;
       g_sweep_interrupted.store(false);
+      g_sweep_signal.store(0);
       auto old_int = std::signal(SIGINT, on_sweep_signal);
       auto old_term = std::signal(SIGTERM, on_sweep_signal);
       batch::SweepReport rep;
@@ -134,7 +176,7 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
       std::signal(SIGINT, old_int);
       std::signal(SIGTERM, old_term);
       if (code != kExitOk) return code;
-      if (rep.interrupted) code = 128 + SIGINT;
+      if (rep.interrupted) code = g_sweep_signal.load() == SIGTERM ? kExitTerminated : kExitInterrupted;
       if (!args->quiet || code != kExitOk) {
         std::ostream& os = code == kExitOk ? ctx.out : ctx.err;
         os << "sweep " << spec.name << ": " << rep.selected << " of " << rep.total << " runs in shard " << k << "/" << n

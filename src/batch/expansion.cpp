@@ -1,5 +1,6 @@
 #include "batch/expansion.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <map>
@@ -58,6 +59,13 @@ void set_value(json& doc, const std::string& pointer, const json& value, const S
 }
 
 }  // namespace
+
+double count_runs(const SweepSpec& spec) {
+  double n = static_cast<double>(spec.scenarios.size()) * static_cast<double>(std::max<std::size_t>(1, spec.cases.size()));
+  for (const auto& a : spec.grid) n *= static_cast<double>(a.values.size());
+  if (!spec.random.empty()) n *= static_cast<double>(spec.count);
+  return n;
+}
 
 std::string format_number(double v) {
   if (std::isnan(v)) return "nan";

@@ -29,6 +29,10 @@ struct Expansion {
   std::vector<RunSpec> runs;
 };
 
+/// How many runs expand(spec) builds (scenarios x cases x grid points x random samples), counted
+/// without building them; a double, so that an absurd grid does not overflow.
+double count_runs(const SweepSpec& spec);
+
 /// Builds and validates every run. Throws InputError: a run whose scenario is invalid is named
 /// by the scenario path and its swept values.
 Expansion expand(const SweepSpec& spec);

@@ -54,6 +54,12 @@ ScenarioSource read_source(const json& v, const std::string& file, const std::fi
     } catch (const InputError& e) {
       throw InputError(file, path, "cannot use scenario \"" + v.get<std::string>() + "\": " + e.what());
     }
+    // A scenario is an object; anything else would reach the expansion's doc["failure"] (a
+    // json::type_error, not an InputError) when "cases" is given.
+    if (!s.doc.is_object()) {
+      throw InputError(file, path, "cannot use scenario \"" + v.get<std::string>() + "\": " + p.string() +
+                                       ": expected a JSON object, got " + io::describe(s.doc));
+    }
     s.file = p.string();
     s.base_dir = p.parent_path();
     s.label = p.stem().string();

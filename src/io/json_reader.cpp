@@ -38,6 +38,11 @@ json parse_json_strict(const std::string& text, const std::string& file) {
   };
   auto open = [&](bool is_object) {
     const std::string path = child_path();
+    // Each frame keeps its path, so depth d costs O(d^2) bytes: a 400 kB file of '[' took
+    // gigabytes. No scenario or sweep comes near this depth.
+    if (stack.size() >= kMaxJsonDepth) {
+      throw InputError(file, path, "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels of objects and arrays");
+    }
     if (!stack.empty() && !stack.back().is_object) ++stack.back().next_index;
     stack.push_back({is_object, {}, path, {}, 0});
   };
@@ -92,7 +97,9 @@ std::string describe(const json& v) {
   switch (v.type()) {
     case json::value_t::null: return "null";
     case json::value_t::boolean: return std::string("the boolean ") + (v.get<bool>() ? "true" : "false");
-    case json::value_t::string: return "the string " + v.dump();
+    // A --set VALUE that is not JSON becomes a string as given, so it may hold invalid UTF-8:
+    // dump() would throw for it; replace such bytes with U+FFFD in the message.
+    case json::value_t::string: return "the string " + v.dump(-1, ' ', false, json::error_handler_t::replace);
     case json::value_t::number_integer:
     case json::value_t::number_unsigned:
     case json::value_t::number_float: return "the number " + v.dump();
@@ -177,6 +184,11 @@ std::string ObjectReader::string(const std::string& key, const std::string& fall
   const json* v = get(key);
   if (!v) return fallback;
   if (!v->is_string()) fail(key, "expected a string, got " + describe(*v));
+  try {
+    (void)v->dump();  // the summary echoes it: reject invalid UTF-8 now (only a --set VALUE can hold it)
+  } catch (const json::type_error&) {
+    fail(key, "expected a string of valid UTF-8, got " + describe(*v));
+  }
   return v->get<std::string>();
 }
 

@@ -16,7 +16,11 @@ namespace hexmpc::io {
 
 using nlohmann::json;
 
-/// Parses JSON text, rejecting duplicate keys (nlohmann would keep the last silently).
+/// Objects and arrays nested deeper than this are an InputError (scenarios and sweeps need < 10).
+inline constexpr std::size_t kMaxJsonDepth = 64;
+
+/// Parses JSON text, rejecting duplicate keys (nlohmann would keep the last silently) and nesting
+/// deeper than kMaxJsonDepth.
 json parse_json_strict(const std::string& text, const std::string& file);
 /// Reads and parses a file; a missing or unreadable file is an InputError naming it.
 json read_json_file(const std::filesystem::path& path);

@@ -10,6 +10,7 @@
 #include "model/errors.hpp"
 #include "sim/cgmres_controller.hpp"
 #include "sim/open_loop.hpp"
+#include "sim/switching_controller.hpp"
 
 namespace hexmpc::io {
 
@@ -50,29 +51,30 @@ ResolvedYawRate resolve_yaw_rate(const Scenario& s) {
   return y;
 }
 
-std::unique_ptr<sim::Controller> make_controller(const Scenario& s, const ResolvedYawRate& yaw) {
+namespace {
+
+/// One C/GMRES controller for `rotors` stopped, with the cost `k` and the scenario's solver settings.
+std::unique_ptr<sim::Controller> make_cgmres(const Scenario& s, const CostSection& k, const model::RotorFailure& rotors,
+                                             const ResolvedYawRate& yaw, const std::string& path,
+                                             double alpha) {
   const auto& c = s.controller;
-  if (c.type == "open_loop") {
-    if (c.open_loop.schedule_file) return std::make_unique<sim::ScheduledThrusts>(c.open_loop.schedule);
-    return std::make_unique<sim::ConstantThrusts>(*c.open_loop.thrusts);
-  }
   const model::Airframe airframe(s.airframe);
   ocp::CostWeights w;
-  w.state = to_vector<13, ocp::StateWeights>(s.cost.state_weights);
-  w.terminal_state = to_vector<13, ocp::StateWeights>(s.cost.terminal_state_weights);
-  w.input = to_vector<6, Thrusts>(s.cost.input_weights);
-  w.dummy = to_vector<6, Thrusts>(s.cost.dummy_weights);
+  w.state = to_vector<13, ocp::StateWeights>(k.state_weights);
+  w.terminal_state = to_vector<13, ocp::StateWeights>(k.terminal_state_weights);
+  w.input = to_vector<6, Thrusts>(k.input_weights);
+  w.dummy = to_vector<6, Thrusts>(k.dummy_weights);
   ocp::References r;
-  r.x_ref = to_vector<9, ocp::TranslationalReference>(s.cost.state_reference);
-  r.q_ref = to_vector<4, Vec4>(s.cost.quaternion_reference);
-  r.u_ref = to_vector<6, Thrusts>(s.cost.input_reference);
+  r.x_ref = to_vector<9, ocp::TranslationalReference>(k.state_reference);
+  r.q_ref = to_vector<4, Vec4>(k.quaternion_reference);
+  r.u_ref = to_vector<6, Thrusts>(k.input_reference);
   r.yaw_rate.enabled = yaw.enabled;
   r.yaw_rate.w3bar = yaw.w3bar;
   r.yaw_rate.t_mid = yaw.t_mid;
   solver::SolverSettings g;
   g.N = c.cgmres.N;
   g.Tf = c.cgmres.T_f;
-  g.alpha = c.cgmres.alpha;
+  g.alpha = alpha;
   g.zeta = c.cgmres.zeta;
   g.kmax = c.cgmres.kmax;
   g.dt = c.dt;
@@ -89,12 +91,35 @@ std::unique_ptr<sim::Controller> make_controller(const Scenario& s, const Resolv
   const long updates = std::lround(s.simulation.duration / c.dt) + 1;
   try {
     if (c.cgmres.model == "euler") {
-      return std::make_unique<sim::CgmresController<model::EulerModel>>(airframe, s.failure.rotors, w, r, g, updates, bounds);
+      return std::make_unique<sim::CgmresController<model::EulerModel>>(airframe, rotors, w, r, g, updates, bounds);
     }
-    return std::make_unique<sim::CgmresController<model::QuaternionModel>>(airframe, s.failure.rotors, w, r, g, updates, bounds);
+    return std::make_unique<sim::CgmresController<model::QuaternionModel>>(airframe, rotors, w, r, g, updates, bounds);
   } catch (const ParameterError& e) {
-    throw InputError(s.source, "/controller", std::string(e.field()) + ": " + e.what());
+    throw InputError(s.source, path, std::string(e.field()) + ": " + e.what());
   }
+}
+
+}  // namespace
+
+std::unique_ptr<sim::Controller> make_controller(const Scenario& s, const ResolvedYawRate& yaw) {
+  const auto& c = s.controller;
+  if (c.type == "open_loop") {
+    if (c.open_loop.schedule_file) return std::make_unique<sim::ScheduledThrusts>(c.open_loop.schedule);
+    return std::make_unique<sim::ConstantThrusts>(*c.open_loop.thrusts);
+  }
+  if (!s.nominal_cost) return make_cgmres(s, s.cost, s.failure.rotors, yaw, "/controller", c.cgmres.alpha);
+  // Sec. 5: the six-rotor controller flies first (NO: throughout; FTO: until the switch).
+  const CostSection& n = *s.nominal_cost;
+  ResolvedYawRate nominal_yaw;
+  nominal_yaw.enabled = n.yaw_rate.enabled;
+  nominal_yaw.w3bar = n.yaw_rate.w3bar;
+  nominal_yaw.t_mid = n.yaw_rate.t_mid;
+  auto nominal = make_cgmres(s, n, model::RotorFailure{}, nominal_yaw, "/nominal_controller", c.cgmres.alpha);
+  if (!s.controller_switch.enabled) return nominal;
+  // The controller switched to starts as at t = 0 (Algorithm 1, step 1), its horizon (16)
+  // growing from zero at controller_switch.alpha.
+  auto fault = make_cgmres(s, s.cost, s.failure.rotors, yaw, "/controller", s.controller_switch.alpha);
+  return std::make_unique<sim::SwitchingController>(std::move(nominal), std::move(fault), s.controller_switch.time);
 }
 
 namespace {
@@ -132,6 +157,19 @@ json timing_statistics(std::vector<double> us) {
           {"p99", q(0.99)}, {"max", us.back()}, {"clock", "steady_clock, update() only"}};
 }
 
+bool has_in_flight_failure(const Scenario& s) { return s.failure.time > 0.0 || s.controller_switch.enabled; }
+
+std::vector<sim::WindowMetrics::Spec> failure_windows(const Scenario& s) {
+  const auto& f = s.failure_response;
+  const double end = s.simulation.duration, tf = s.failure.time;
+  const Vec3 ref(s.cost.state_reference[0], s.cost.state_reference[1], s.cost.state_reference[2]);
+  sim::WindowMetrics::Spec lost{"after_failure", tf, std::min(tf + f.loss_window, end), ref, f.loss_altitude_drop,
+                                f.loss_tilt_deg};
+  const double h = s.controller_switch.enabled ? s.controller_switch.time : tf;
+  sim::WindowMetrics::Spec hold{"hold", h, std::min(h + f.hold_window, end), ref};
+  return {lost, hold};
+}
+
 json judge_recovery(const Scenario& s, const sim::RunRecord& r, bool& recovered) {
   const auto& m = r.metrics;
   const auto& c = s.recovery;
@@ -141,6 +179,16 @@ json judge_recovery(const Scenario& s, const sim::RunRecord& r, bool& recovered)
                  {"mean_drift", check(m.window_mean_drift, c.max_mean_drift)},
                  {"thrust_bound_violation_after_settle",
                   check(r.saturation.max_violation_after_settle, c.thrust_bound_tolerance)}};
+  if (has_in_flight_failure(s) && r.windows.size() == 2) {
+    // After an in-flight failure: hold the position from the switch (or the failure) on.
+    const sim::WindowMetrics& hold = r.windows[1];
+    checks["hold_vertical_error"] = check(hold.max_vertical_error, s.failure_response.hold_max_vertical_error);
+    checks["hold_horizontal_error"] = check(hold.max_horizontal_error, s.failure_response.hold_max_horizontal_error);
+    if (!hold.complete(s.controller.dt)) {
+      checks["hold_vertical_error"]["pass"] = false;
+      checks["hold_horizontal_error"]["pass"] = false;
+    }
+  }
   recovered = r.outcome.status == sim::RunStatus::completed && m.window_reached();
   for (const auto& [name, v] : checks.items()) recovered = recovered && v["pass"].get<bool>();
   return {{"window_s", c.window}, {"t_settle", c.t_settle}, {"checks", checks}, {"recovered", recovered}};
@@ -161,13 +209,16 @@ RunReport run_scenario(const Scenario& s, const RunOptions& opt) {
   const ResolvedYawRate yaw = resolve_yaw_rate(s);
   auto controller = make_controller(s, yaw);
   sim::Actuators actuators(s.failure.rotors, s.airframe.u_min, s.airframe.u_max, s.failure.stopped_thrust,
-                           s.recovery.t_settle);
+                           s.recovery.t_settle, s.failure.time);
   sim::FlightMetrics::Reference ref;
   ref.position = Vec3(s.cost.state_reference[0], s.cost.state_reference[1], s.cost.state_reference[2]);
   ref.window = s.recovery.window;
+  sim::ClosedLoopSettings loop = s.simulation;
+  const bool in_flight = has_in_flight_failure(s);
+  if (in_flight) loop.windows = failure_windows(s);
 
   const auto t0 = std::chrono::steady_clock::now();
-  rep.record = sim::run_closed_loop(airframe, actuators, *controller, s.initial_state.x, s.simulation, ref,
+  rep.record = sim::run_closed_loop(airframe, actuators, *controller, s.initial_state.x, loop, ref,
                                     trace.get(), opt.interrupt);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const sim::RunRecord& r = rep.record;
@@ -216,31 +267,101 @@ RunReport run_scenario(const Scenario& s, const RunOptions& opt) {
                                              {"source", yaw.equilibrium.is_null() ? "scenario" : "equilibrium"}};
     if (!yaw.equilibrium.is_null()) j["controller"]["yaw_rate_reference"]["equilibrium"] = yaw.equilibrium;
   }
+  const auto cgmres_json = [&](const sim::CgmresReport& c) {
+    json g;
+    g["model"] = c.model;
+    g["layout"] = s.controller.cgmres.bounds == "fischer_burmeister"
+                      ? "working rotors only: [u, nu_lo, nu_hi] per stage (Fischer-Burmeister bounds)"
+                      : "working rotors only: [u, u', mu] per stage";
+    g["bounds"] = s.controller.cgmres.bounds;
+    g["preconditioner"] = s.controller.cgmres.preconditioner;
+    g["working_rotors"] = c.working_rotors;
+    g["decision_dimension"] = c.decision_dimension;
+    g["initial_solve"] = {{"status", solver::to_string(c.initial.status)},
+                          {"converged", c.initial.converged},
+                          {"iterations", c.initial.iterations},
+                          {"residual_norm", c.initial.residual_norm},
+                          {"optimality_error", c.initial.optimality_error}};
+    g["updates"] = c.updates;
+    g["max_opt_error"] = c.max_optimality_error;
+    g["max_opt_error_t"] = c.max_optimality_error_t;
+    return g;
+  };
   if (const auto* cg = dynamic_cast<const sim::CgmresControllerBase*>(controller.get())) {
-    const sim::CgmresReport& c = cg->report();
-    j["controller"]["model"] = c.model;
-    j["controller"]["layout"] = s.controller.cgmres.bounds == "fischer_burmeister"
-                                    ? "working rotors only: [u, nu_lo, nu_hi] per stage (Fischer-Burmeister bounds)"
-                                    : "working rotors only: [u, u', mu] per stage";
-    j["controller"]["bounds"] = s.controller.cgmres.bounds;
-    j["controller"]["preconditioner"] = s.controller.cgmres.preconditioner;
-    j["controller"]["working_rotors"] = c.working_rotors;
-    j["controller"]["decision_dimension"] = c.decision_dimension;
-    j["controller"]["initial_solve"] = {{"status", solver::to_string(c.initial.status)},
-                                        {"converged", c.initial.converged},
-                                        {"iterations", c.initial.iterations},
-                                        {"residual_norm", c.initial.residual_norm},
-                                        {"optimality_error", c.initial.optimality_error}};
-    j["controller"]["updates"] = c.updates;
-    j["controller"]["max_opt_error"] = c.max_optimality_error;
-    j["controller"]["max_opt_error_t"] = c.max_optimality_error_t;
-    j["timing"]["update_us"] = timing_statistics(c.update_us);
-    rep.update_us = c.update_us;
+    j["controller"].update(cgmres_json(cg->report()));
+    rep.update_us = cg->report().update_us;
+  } else if (const auto* sw = dynamic_cast<const sim::SwitchingController*>(controller.get())) {
+    // Sec. 5 FTO: both controllers' figures; the top-level ones are the controller flying at the end.
+    const auto& a = dynamic_cast<const sim::CgmresControllerBase&>(sw->first()).report();
+    const auto& b = dynamic_cast<const sim::CgmresControllerBase&>(sw->second()).report();
+    json first = cgmres_json(a), second = cgmres_json(b);
+    first["name"] = sw->first().name();
+    first["from"] = 0.0;
+    second["name"] = sw->second().name();
+    if (sw->switched()) {
+      first["to"] = sw->switched_at();
+      second["from"] = sw->switched_at();
+    } else {
+      second["from"] = nullptr;  // the run ended before the switch
+    }
+    j["controller"].update(sw->switched() ? second : first);
+    j["controller"]["phases"] = {first, second};
+    rep.update_us = a.update_us;
+    rep.update_us.insert(rep.update_us.end(), b.update_us.begin(), b.update_us.end());
+  }
+  if (!rep.update_us.empty()) j["timing"]["update_us"] = timing_statistics(rep.update_us);
+  if (in_flight) {
+    const auto nullable = [](double v) { return std::isnan(v) ? json(nullptr) : json(v); };
+    const auto window_json = [&](const sim::WindowMetrics& w) {
+      return json{{"t_from", w.spec.t_from}, {"t_to", w.spec.t_to}, {"complete", w.complete(s.controller.dt)},
+                  {"start_altitude", w.start_altitude},
+                  {"max_altitude_drop", w.started ? json(w.max_altitude_drop) : json(nullptr)},
+                  {"max_altitude_drop_t", w.max_altitude_drop_t},
+                  {"max_tilt_deg", w.max_tilt_deg}, {"max_tilt_t", w.max_tilt_t},
+                  {"max_vertical_error", w.max_vertical_error}, {"max_horizontal_error", w.max_horizontal_error}};
+    };
+    const sim::WindowMetrics& lost = r.windows.at(0);
+    const sim::WindowMetrics& hold = r.windows.at(1);
+    json ev;
+    ev["failure"] = {{"time", s.failure.time}, {"rotors", s.failure.rotors.stopped_rotors()},
+                     {"stopped_thrust", s.failure.stopped_thrust == sim::StoppedThrust::zero ? "zero" : "u_min"}};
+    json a = window_json(lost);
+    const bool by_drop = !std::isnan(lost.altitude_drop_exceeded_t), by_tilt = !std::isnan(lost.tilt_exceeded_t);
+    a["altitude_drop_limit"] = lost.spec.altitude_drop_limit;
+    a["tilt_limit_deg"] = lost.spec.tilt_limit_deg;
+    a["altitude_drop_exceeded_t"] = nullable(lost.altitude_drop_exceeded_t);
+    a["tilt_exceeded_t"] = nullable(lost.tilt_exceeded_t);
+    a["lost_control"] = by_drop || by_tilt;
+    a["lost_control_by"] = by_drop && by_tilt ? json(lost.altitude_drop_exceeded_t <= lost.tilt_exceeded_t
+                                                          ? "altitude_drop, then tilt" : "tilt, then altitude_drop")
+                           : by_drop ? json("altitude_drop") : by_tilt ? json("tilt") : json(nullptr);
+    ev["after_failure"] = a;
+    if (const auto* sw = dynamic_cast<const sim::SwitchingController*>(controller.get())) {
+      json w = {{"time", s.controller_switch.time}, {"delay", s.controller_switch.delay}, {"switched", sw->switched()}};
+      if (sw->switched()) {
+        w["switched_at"] = sw->switched_at();
+        const Thrusts& before = sw->command_before_switch();
+        const Thrusts& after = sw->command_at_switch();
+        w["command_before"] = vec(before.data(), 6);
+        w["command_after"] = vec(after.data(), 6);
+        double jump = 0.0;
+        for (int i = 1; i <= kRotorCount; ++i) {
+          if (s.failure.rotors.is_working(i)) jump = std::max(jump, std::abs(after[i - 1] - before[i - 1]));
+        }
+        w["max_working_rotor_jump"] = jump;
+      }
+      ev["controller_switch"] = w;
+    }
+    json h = window_json(hold);
+    h["held"] = recovery["checks"]["hold_vertical_error"]["pass"].get<bool>() &&
+                recovery["checks"]["hold_horizontal_error"]["pass"].get<bool>() && hold.complete(s.controller.dt);
+    ev["hold"] = h;
+    j["events"] = ev;
   }
   if (write_trace) {
     trace->commit();
     j["trace"] = {{"file", rep.trace_file.filename().string()}, {"rows", trace->rows_written()},
-                  {"every", s.output.trace_every}, {"columns", sim::trace_columns(*controller)},
+                  {"every", s.output.trace_every}, {"columns", sim::trace_columns(*controller, s.simulation.sensors)},
                   {"row_semantics", "row k: state at t_k; applied thrusts u1..u6 act over [t_k, t_k+1)"}};
   }
   j["scenario"] = s.resolved;

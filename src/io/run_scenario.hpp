@@ -45,6 +45,13 @@ double quantile_of_sorted(const std::vector<double>& sorted, double p);
 /// mean, median, p99 and max of per-update times [us].
 nlohmann::json timing_statistics(std::vector<double> us);
 
+/// Whether the scenario's failure happens in flight (Sec. 5): a failure time > 0 or a switch.
+bool has_in_flight_failure(const Scenario& s);
+
+/// The two windows an in-flight failure is judged over: "after_failure" (loss of control within
+/// failure_response.loss_window) and "hold" (from the switch, or the failure, for hold_window).
+std::vector<sim::WindowMetrics::Spec> failure_windows(const Scenario& s);
+
 /// Judges a finished run against the scenario's recovery criteria: a "recovery" JSON object with
 /// each figure, its limit and whether it passed.
 nlohmann::json judge_recovery(const Scenario& s, const sim::RunRecord& r, bool& recovered);

@@ -84,8 +84,43 @@ FailureSection read_failure(ObjectReader r) {
   }
   f.stopped_thrust = r.choice("stopped_thrust", "zero", {"zero", "u_min"}) == "zero" ? sim::StoppedThrust::zero
                                                                                     : sim::StoppedThrust::u_min;
+  f.time = r.non_negative("time", 0.0);
   r.finish();
   return f;
+}
+
+sim::SensorChannel read_channel(ObjectReader r) {
+  sim::SensorChannel c;
+  c.rate = r.non_negative("rate", 0.0);
+  c.noise_std = r.non_negative("noise_std", 0.0);
+  r.finish();
+  return c;
+}
+
+// Sec. 5.1. Absent or null: the controller sees the true state.
+sim::SensorSettings read_sensors(ObjectReader r, const json* section) {
+  sim::SensorSettings s;
+  if (!section || section->is_null()) {
+    r.finish();
+    return s;
+  }
+  s.ideal = false;
+  s.position = read_channel(r.object("position"));
+  ObjectReader v = r.object("velocity");
+  s.velocity = v.choice("source", "true_state", {"true_state", "position_difference"}) == "true_state"
+                   ? sim::VelocitySource::true_state
+                   : sim::VelocitySource::position_difference;
+  s.velocity_noise_std = v.non_negative("noise_std", 0.0);
+  if (s.velocity == sim::VelocitySource::position_difference && s.velocity_noise_std > 0.0) {
+    v.fail("noise_std", "a differenced velocity carries the position noise; set /sensors/position/noise_std instead");
+  }
+  v.finish();
+  s.attitude = read_channel(r.object("attitude"));
+  s.body_rates = read_channel(r.object("body_rates"));
+  s.delay = r.non_negative("delay", 0.0);
+  s.seed = static_cast<std::uint64_t>(r.integer("seed", 1, 0, 9007199254740991L));
+  r.finish();
+  return s;
 }
 
 InitialStateSection read_initial_state(ObjectReader r) {
@@ -220,7 +255,7 @@ CostSection read_cost(ObjectReader r, const model::AirframeParameters& a, const 
   return c;
 }
 
-sim::ClosedLoopSettings read_simulation(ObjectReader r, RecoveryCriteria& rec) {
+sim::ClosedLoopSettings read_simulation(ObjectReader r, RecoveryCriteria& rec, FailureResponseCriteria& resp) {
   sim::ClosedLoopSettings s;
   s.duration = r.positive("duration", s.duration);
   ObjectReader ir = r.object("integrator");
@@ -241,6 +276,14 @@ sim::ClosedLoopSettings read_simulation(ObjectReader r, RecoveryCriteria& rec) {
   rec.t_settle = rr.non_negative("t_settle", rec.t_settle);
   rr.finish();
   if (window_given && rec.window > s.duration) rr.fail("window", "expected a window no longer than the duration");
+  ObjectReader fr = r.object("failure_response");
+  resp.loss_window = fr.positive("loss_window", resp.loss_window);
+  resp.loss_altitude_drop = fr.positive("loss_altitude_drop", resp.loss_altitude_drop);
+  resp.loss_tilt_deg = fr.positive("loss_tilt_deg", resp.loss_tilt_deg);
+  resp.hold_window = fr.positive("hold_window", resp.hold_window);
+  resp.hold_max_vertical_error = fr.positive("hold_max_vertical_error", resp.hold_max_vertical_error);
+  resp.hold_max_horizontal_error = fr.positive("hold_max_horizontal_error", resp.hold_max_horizontal_error);
+  fr.finish();
   r.finish();
   return s;
 }
@@ -260,6 +303,21 @@ json arr(const std::array<double, N>& a) {
   return out;
 }
 
+json cost_json(const CostSection& k) {
+  json j = {{"state_weights", arr(k.state_weights)}, {"terminal_state_weights", arr(k.terminal_state_weights)},
+            {"input_weights", arr(k.input_weights)}, {"dummy_weights", arr(k.dummy_weights)},
+            {"state_reference", arr(k.state_reference)}, {"quaternion_reference", arr(k.quaternion_reference)},
+            {"input_reference", arr(k.input_reference)}};
+  if (k.yaw_rate.enabled) {
+    j["yaw_rate_reference"] = {{"t_mid", k.yaw_rate.t_mid}};
+    if (k.yaw_rate.from_equilibrium) j["yaw_rate_reference"]["w3bar"] = "equilibrium";
+    else j["yaw_rate_reference"]["w3bar"] = k.yaw_rate.w3bar;
+  } else {
+    j["yaw_rate_reference"] = nullptr;
+  }
+  return j;
+}
+
 json resolved_json(const Scenario& s) {
   json j;
   j["name"] = s.name;
@@ -274,6 +332,7 @@ json resolved_json(const Scenario& s) {
                   {"working_rotors", s.failure.rotors.working_rotors()},
                   {"stopped_thrust", s.failure.stopped_thrust == sim::StoppedThrust::zero ? "zero" : "u_min"}};
   if (s.failure.paper_case) j["failure"]["case"] = s.failure.paper_case;
+  j["failure"]["time"] = s.failure.time;
   const auto& x = s.initial_state.x;
   j["initial_state"] = {{"position", {x[0], x[1], x[2]}}, {"velocity", {x[3], x[4], x[5]}},
                         {"angular_velocity", {x[6], x[7], x[8]}}, {"quaternion", {x[9], x[10], x[11], x[12]}},
@@ -295,17 +354,11 @@ json resolved_json(const Scenario& s) {
                             {"bounds", g.bounds}, {"fb_smoothing", g.fb_smoothing},
                             {"preconditioner", g.preconditioner}});
   }
-  const auto& k = s.cost;
-  j["cost"] = {{"state_weights", arr(k.state_weights)}, {"terminal_state_weights", arr(k.terminal_state_weights)},
-               {"input_weights", arr(k.input_weights)}, {"dummy_weights", arr(k.dummy_weights)},
-               {"state_reference", arr(k.state_reference)}, {"quaternion_reference", arr(k.quaternion_reference)},
-               {"input_reference", arr(k.input_reference)}};
-  if (k.yaw_rate.enabled) {
-    j["cost"]["yaw_rate_reference"] = {{"t_mid", k.yaw_rate.t_mid}};
-    if (k.yaw_rate.from_equilibrium) j["cost"]["yaw_rate_reference"]["w3bar"] = "equilibrium";
-    else j["cost"]["yaw_rate_reference"]["w3bar"] = k.yaw_rate.w3bar;
-  } else {
-    j["cost"]["yaw_rate_reference"] = nullptr;
+  j["cost"] = cost_json(s.cost);
+  if (s.nominal_cost) j["nominal_controller"] = {{"cost", cost_json(*s.nominal_cost)}};
+  if (s.controller_switch.enabled) {
+    j["controller_switch"] = {{"time", s.controller_switch.time}, {"alpha", s.controller_switch.alpha}};
+    if (s.controller_switch.by_delay) j["controller_switch"]["delay"] = s.controller_switch.delay;
   }
   const auto& m = s.simulation;
   j["simulation"] = {{"duration", m.duration},
@@ -317,6 +370,24 @@ json resolved_json(const Scenario& s) {
                                    {"max_tilt_deg", s.recovery.max_tilt_deg}, {"max_mean_drift", s.recovery.max_mean_drift},
                                    {"thrust_bound_tolerance", s.recovery.thrust_bound_tolerance},
                                    {"t_settle", s.recovery.t_settle}}}};
+  if (s.failure.time > 0.0 || s.controller_switch.enabled) {
+    const auto& f = s.failure_response;
+    j["simulation"]["failure_response"] = {
+        {"loss_window", f.loss_window}, {"loss_altitude_drop", f.loss_altitude_drop}, {"loss_tilt_deg", f.loss_tilt_deg},
+        {"hold_window", f.hold_window}, {"hold_max_vertical_error", f.hold_max_vertical_error},
+        {"hold_max_horizontal_error", f.hold_max_horizontal_error}};
+  }
+  if (!m.sensors.ideal) {
+    const auto ch = [](const sim::SensorChannel& c) { return json{{"rate", c.rate}, {"noise_std", c.noise_std}}; };
+    const auto& n = m.sensors;
+    j["sensors"] = {{"position", ch(n.position)},
+                    {"velocity", {{"source", n.velocity == sim::VelocitySource::true_state ? "true_state" : "position_difference"},
+                                  {"noise_std", n.velocity_noise_std}}},
+                    {"attitude", ch(n.attitude)}, {"body_rates", ch(n.body_rates)},
+                    {"delay", n.delay}, {"seed", n.seed}};
+  } else {
+    j["sensors"] = nullptr;
+  }
   j["output"] = {{"trace", s.output.trace}, {"trace_every", s.output.trace_every}};
   return j;
 }
@@ -339,11 +410,54 @@ Scenario parse_scenario(const json& doc, const std::string& file, const std::fil
   s.controller = read_controller(top.object("controller"), s.airframe, s.failure, base_dir);
   s.cost = read_cost(top.object("cost"), s.airframe, s.failure);
   s.recovery = default_recovery(s.failure.paper_case);
-  s.simulation = read_simulation(top.object("simulation"), s.recovery);
+  s.simulation = read_simulation(top.object("simulation"), s.recovery, s.failure_response);
   s.simulation.dt = s.controller.dt;
   if (s.controller.dt > s.simulation.duration) {
     throw InputError(file, "/controller/dt", "expected a sample period no longer than the duration");
   }
+  if (s.failure.time >= s.simulation.duration) {
+    throw InputError(file, "/failure/time", "expected a failure time before the end of the run (duration " +
+                                                std::to_string(s.simulation.duration) + " s)");
+  }
+  // Sec. 5: a six-rotor controller flying first, and the switch to the failure's controller.
+  if (const json* n = top.get("nominal_controller"); n && !n->is_null()) {
+    ObjectReader nr(*n, file, "/nominal_controller");
+    if (s.controller.type != "cgmres") nr.fail("cost", "a nominal controller needs /controller/type = \"cgmres\"");
+    FailureSection six;  // the nominal controller assumes every rotor works
+    s.nominal_cost = read_cost(nr.object("cost"), s.airframe, six);
+    if (s.nominal_cost->yaw_rate.from_equilibrium) {
+      throw InputError(file, "/nominal_controller/cost/yaw_rate_reference/w3bar",
+                       "a six-rotor vehicle hovers without spinning (Appendix B has no dynamic equilibrium to find); give a number");
+    }
+    nr.finish();
+  }
+  if (const json* w = top.get("controller_switch"); w && !w->is_null()) {
+    ObjectReader wr(*w, file, "/controller_switch");
+    if (!s.nominal_cost) {
+      wr.fail("delay", "a controller switch needs a /nominal_controller to switch from");
+    }
+    const bool d = wr.has("delay"), t = wr.has("time");
+    if (d == t) wr.fail(d ? "time" : "delay", "give exactly one of \"delay\" (after the failure) or \"time\" [s]");
+    ControllerSwitch& c = s.controller_switch;
+    c.enabled = true;
+    c.alpha = wr.positive("alpha", s.controller.cgmres.alpha);
+    c.by_delay = d;
+    if (d) {
+      c.delay = wr.non_negative("delay", 0.0);
+      c.time = s.failure.time + c.delay;
+    } else {
+      c.time = wr.non_negative("time", 0.0);
+      if (c.time < s.failure.time) wr.fail("time", "expected a switch at or after the failure (/failure/time)");
+      c.delay = c.time - s.failure.time;
+    }
+    if (c.time >= s.simulation.duration) {
+      wr.fail(d ? "delay" : "time", "the switch at t = " + std::to_string(c.time) +
+                                      " s would come after the end of the run (duration " +
+                                      std::to_string(s.simulation.duration) + " s)");
+    }
+    wr.finish();
+  }
+  s.simulation.sensors = read_sensors(top.object("sensors"), top.get("sensors"));
   ObjectReader out = top.object("output");
   s.output.trace = out.boolean("trace", true);
   s.output.trace_every = static_cast<int>(out.integer("trace_every", 1, 1, 1000000000L));
@@ -375,7 +489,8 @@ void apply_override(json& doc, const std::string& assignment, const std::string&
     if (parent.is_array()) {
       const std::string last = ptr.back();
       const bool index = !last.empty() && last.find_first_not_of("0123456789") == std::string::npos;
-      if (!index || std::stoul(last) >= parent.size()) {
+      // (more than 18 digits would overflow stoul, which throws std::out_of_range)
+      if (!index || last.size() > 18 || std::stoul(last) >= parent.size()) {
         throw InputError(file, pointer, "--set: index out of range of an array of " + std::to_string(parent.size()));
       }
     } else if (!parent.is_object()) {

@@ -21,6 +21,7 @@ struct FailureSection {
   int paper_case = 0;  // 1..7 when named by "case", else 0
   model::RotorFailure rotors;
   sim::StoppedThrust stopped_thrust = sim::StoppedThrust::zero;
+  double time = 0.0;  // [s] the rotors stop at this time; 0: stopped from the start (Sec. 4)
 };
 
 struct InitialStateSection {
@@ -86,6 +87,28 @@ struct RecoveryCriteria {
   double t_settle = 1.0;              // [s]
 };
 
+/// How an in-flight failure is judged (issue 6, Sec. 5.2): after the failure, did the vehicle
+/// lose control (altitude drop or tilt over a limit within `loss_window`); after the controller
+/// switch (or the failure, without one), did it hold its position for `hold_window`.
+struct FailureResponseCriteria {
+  double loss_window = 3.0;           // [s]
+  double loss_altitude_drop = 2.0;    // [m]
+  double loss_tilt_deg = 60.0;
+  double hold_window = 10.0;          // [s]
+  double hold_max_vertical_error = 0.5;    // [m]
+  double hold_max_horizontal_error = 1.0;  // [m]
+};
+
+/// A controller switch in flight (Sec. 5, FTO): the nominal controller flies until
+/// `time` = failure time + delay, then the controller of `cost` takes over.
+struct ControllerSwitch {
+  bool enabled = false;
+  bool by_delay = true;  // given as a delay after the failure (else as an absolute time)
+  double delay = 0.0;    // [s]
+  double time = 0.0;     // [s] resolved switch time
+  double alpha = 0.5;    // horizon growth (16) of the controller switched to (default: /controller/alpha)
+};
+
 struct OutputSection {
   bool trace = true;
   int trace_every = 1;  // write every k-th sample (the last sample is always written)
@@ -99,9 +122,12 @@ struct Scenario {
   FailureSection failure;
   InitialStateSection initial_state;
   ControllerSection controller;
-  CostSection cost;
-  sim::ClosedLoopSettings simulation;
+  CostSection cost;                        // the controller designed for the failure
+  std::optional<CostSection> nominal_cost;  // a six-rotor controller flying first (Sec. 5)
+  ControllerSwitch controller_switch;
+  sim::ClosedLoopSettings simulation;       // includes the sensors (Sec. 5.1)
   RecoveryCriteria recovery;
+  FailureResponseCriteria failure_response;
   OutputSection output;
   nlohmann::json resolved;  // every resolved value, echoed in the summary
 };

@@ -1,6 +1,7 @@
 #pragma once
 // What the rotors really produce from a command: each working rotor saturated to its physical
-// range, stopped rotors 0 (Sec. 2.2) or held at u_min (the hardware experiment, Sec. 5.1).
+// range, stopped rotors 0 (Sec. 2.2) or held at u_min (the hardware experiment, Sec. 5.1). The
+// failure may happen in flight: before `failure_time` every rotor works.
 #include <algorithm>
 
 #include "model/airframe.hpp"
@@ -21,16 +22,22 @@ struct SaturationStats {
 class Actuators {
  public:
   Actuators(const model::RotorFailure& failure, double u_min, double u_max, StoppedThrust stopped,
-            double settle_time = 0.0)
-      : failure_(failure), u_min_(u_min), u_max_(u_max), stopped_(stopped), settle_time_(settle_time) {}
+            double settle_time = 0.0, double failure_time = 0.0)
+      : failure_(failure), u_min_(u_min), u_max_(u_max), stopped_(stopped), settle_time_(settle_time),
+        failure_time_(failure_time) {}
+
+  /// Whether the failure has happened by sample time t (it acts from the first sample at or
+  /// after failure_time; the tolerance absorbs the rounding of sample times k * dt).
+  bool failed(double t) const { return t >= failure_time_ - 1e-9; }
 
   /// Applied thrusts for a command; updates the saturation statistics.
   Thrusts apply(double t, const Thrusts& commanded) {
     Thrusts applied;
     bool clipped = false;
+    const bool failed_now = failed(t);
     for (int r = 1; r <= kRotorCount; ++r) {
       const int i = r - 1;
-      if (failure_.is_stopped(r)) {
+      if (failed_now && failure_.is_stopped(r)) {
         applied[i] = stopped_ == StoppedThrust::zero ? 0.0 : u_min_;
         continue;
       }
@@ -59,6 +66,7 @@ class Actuators {
   double u_min_, u_max_;
   StoppedThrust stopped_;
   double settle_time_;
+  double failure_time_;
   SaturationStats stats_;
 };
 

@@ -16,11 +16,12 @@ const char* to_string(RunStatus s) {
   return "unknown";
 }
 
-std::vector<std::string> trace_columns(const Controller& controller) {
+std::vector<std::string> trace_columns(const Controller& controller, const SensorSettings& sensors) {
   std::vector<std::string> c{"t",  "x",  "y",  "z",  "vx", "vy",   "vz",    "wx",  "wy",
                              "wz", "q0", "q1", "q2", "q3", "roll", "pitch", "yaw"};
   for (int i = 1; i <= kRotorCount; ++i) c.push_back("u" + std::to_string(i));
   for (int i = 1; i <= kRotorCount; ++i) c.push_back("u" + std::to_string(i) + "_cmd");
+  for (auto& e : sensor_columns(sensors)) c.push_back(e);
   for (auto& e : controller.extra_columns()) c.push_back(e);
   return c;
 }
@@ -42,7 +43,10 @@ RunRecord run_closed_loop(const model::Airframe& airframe, Actuators& actuators,
   RunRecord rec;
   rec.final_state = x0;
   rec.metrics.reset(reference, s.duration);
-  const auto columns = trace_columns(controller);
+  for (const auto& w : s.windows) rec.windows.emplace_back(w);
+  Sensors sensors(s.sensors, s.dt);
+  const bool log_reading = !s.sensors.ideal;
+  const auto columns = trace_columns(controller, s.sensors);
   std::vector<double> row(columns.size());
   if (trace) trace->begin(columns);
 
@@ -53,7 +57,9 @@ RunRecord run_closed_loop(const model::Airframe& airframe, Actuators& actuators,
   for (long k = 0; k <= samples; ++k) {
     const double t = (k == samples) ? s.duration : static_cast<double>(k) * s.dt;
     rec.metrics.add(t, x);
-    const ControlOutput cmd = controller.control(t, x);
+    for (auto& w : rec.windows) w.add(t, x);
+    const Controller::State& reading = sensors.measure(t, x);
+    const ControlOutput cmd = controller.control(t, reading);
     const Thrusts applied = actuators.apply(t, cmd.thrusts);
 
     if (trace) {
@@ -64,6 +70,9 @@ RunRecord run_closed_loop(const model::Airframe& airframe, Actuators& actuators,
       for (int i = 0; i < 3; ++i) row[j++] = eta[i];
       for (int i = 0; i < kRotorCount; ++i) row[j++] = applied[i];
       for (int i = 0; i < kRotorCount; ++i) row[j++] = cmd.thrusts[i];
+      if (log_reading) {
+        for (int i = 0; i < 13; ++i) row[j++] = reading[i];
+      }
       controller.extra_values(row.data() + j);
       trace->row(row.data(), row.size());
     }

@@ -10,6 +10,7 @@
 #include "sim/controller.hpp"
 #include "sim/metrics.hpp"
 #include "sim/plant.hpp"
+#include "sim/sensors.hpp"
 
 namespace hexmpc::sim {
 
@@ -17,6 +18,8 @@ struct ClosedLoopSettings {
   double duration = 20.0;  // [s]
   double dt = 1e-3;        // control sample period [s]
   IntegratorSettings integrator;
+  SensorSettings sensors;                   // what the controller sees (default: the true state)
+  std::vector<WindowMetrics::Spec> windows;  // figures over parts of the run (true state)
 };
 
 enum class RunStatus { completed, diverged, singular, integrator_failed, interrupted };
@@ -45,13 +48,16 @@ struct RunRecord {
   long plant_reinits = 0;     // restarts at input jumps
   SaturationStats saturation;
   FlightMetrics metrics;
+  std::vector<WindowMetrics> windows;  // one per ClosedLoopSettings::windows
 };
 
 /// The fixed leading trace columns: t, the 13 states, roll/pitch/yaw (A.8-A.10), applied thrusts
-/// u1..u6, commanded thrusts u1_cmd..u6_cmd. The controller's own columns follow.
-std::vector<std::string> trace_columns(const Controller& controller);
+/// u1..u6, commanded thrusts u1_cmd..u6_cmd; then, with non-ideal sensors, the reading the
+/// controller got (x_meas .. q3_meas); then the controller's own columns.
+std::vector<std::string> trace_columns(const Controller& controller, const SensorSettings& sensors = {});
 
-/// Runs the loop from x0 at t = 0 for settings.duration. Row k holds the state at t_k and the
+/// Runs the loop from x0 at t = 0 for settings.duration. The controller sees the sensors' reading
+/// of the state (settings.sensors), never the state itself. Row k holds the true state at t_k and the
 /// thrusts applied over [t_k, t_k+1); the last row (t = duration) holds the final state and the
 /// command the controller gives there. A controller failure, a model singularity or a plant
 /// failure ends the run early with its status; the rows up to then are all written. `interrupt`,

@@ -69,6 +69,12 @@ TEST(BenchCommand, TimesBothModelsAndWritesCsvAndJson) {
     EXPECT_LE(row["median_us"].get<double>(), row["p99_us"].get<double>());
     EXPECT_LE(row["p99_us"].get<double>(), row["max_us"].get<double>());
     EXPECT_GT(row["ratio_quaternion_over_euler_median"].get<double>(), 0.0);
+    const auto& q = row["quantiles_us"];
+    ASSERT_EQ(q["p"].size(), q["us"].size());
+    EXPECT_EQ(q["p"].front(), 0.0);
+    EXPECT_EQ(q["p"].back(), 1.0);
+    EXPECT_EQ(q["us"].back().get<double>(), row["max_us"].get<double>());
+    for (std::size_t k = 1; k < q["us"].size(); ++k) EXPECT_LE(q["us"][k - 1].get<double>(), q["us"][k].get<double>());
   }
   EXPECT_TRUE(j["software"].contains("cpu_model"));
   EXPECT_TRUE(j["software"].contains("cxx_flags"));

@@ -77,6 +77,7 @@ TEST(CgmresRun, PaperCase1AtKmax5DivergesAndSaysWhere) {
   const auto rows = read_csv(dir / "trace.csv");
   ASSERT_GT(rows.size(), 2u);
   EXPECT_DOUBLE_EQ(std::stod(rows.back()[0]), t_end);  // the trace reaches the failing sample
+  for (std::size_t k = 1; k < rows.size(); ++k) ASSERT_EQ(rows[k].size(), rows.front().size()) << "row " << k;
   for (const auto& cell : rows.back()) EXPECT_TRUE(std::isfinite(std::stod(cell))) << cell;
   for (const auto& e : std::filesystem::directory_iterator(dir)) EXPECT_NE(e.path().extension(), ".tmp");
 }
@@ -106,22 +107,8 @@ TEST(CgmresRun, EquilibriumYawRateIsResolvedAtStartUp) {
   EXPECT_LT(y["w3bar"].get<double>(), -11.2);  // case 6 asks for a much faster spin than case 4
 }
 
-TEST(CgmresRun, InvalidSolverSettingsAreBadInput) {
-  const auto dir = scratch_dir();
-  write_file(dir / "s.json", R"({"failure": {"case": 1}, "controller": {"type": "cgmres", "kmax": 0}})");
-  CliResult r = run_cli({"run", (dir / "s.json").string(), "--out", (dir / "o").string()});
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("/controller/kmax: expected an integer 1.."), std::string::npos) << r.err;
-  write_file(dir / "s.json", R"({"failure": {"case": 1}, "controller": {"type": "cgmres", "N": 2, "kmax": 31}})");
-  r = run_cli({"run", (dir / "s.json").string(), "--out", (dir / "o").string()});
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("/controller/kmax: expected kmax <= dim U = 30"), std::string::npos) << r.err;
-  write_file(dir / "s.json", R"({"controller": {"type": "open_loop", "kmax": 5}})");
-  r = run_cli({"validate", (dir / "s.json").string()});
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("/controller/kmax: unknown key"), std::string::npos) << r.err;
-  EXPECT_FALSE(std::filesystem::exists(dir / "o"));
-}
+// Invalid solver settings (kmax = 0, kmax > dim U, kmax for an open loop) are hostile files of
+// tests/data/bad/ (KmaxZero, KmaxAboveDimU, KmaxWithOpenLoop), checked by tests/io/test_scenario_validation.cpp.
 
 }  // namespace
 }  // namespace hexmpc::test

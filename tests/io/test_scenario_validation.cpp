@@ -1,104 +1,103 @@
 // Every validation error: the message names the file, the JSON path and what was expected; the
-// exit code is 2; nothing is written.
+// exit code is 2 (5 for an output directory that cannot be written); nothing is written.
 #include <gtest/gtest.h>
 
+#include <set>
+
+#include "io/json_reader.hpp"
 #include "support/cli.hpp"
 
 namespace hexmpc::test {
 namespace {
 
+// The hostile scenario files of tests/data/bad/ and what each must give, from its manifest
+// tests/data/bad/expected.json: {"FILE.json": {"path", "expected", optional "exit" (default 2),
+// "validate_exit" (default: exit), "out" (an output directory to use), "names" (the file the
+// message must name, default the scenario), "absent" (the file deliberately does not exist)}}.
 struct BadCase {
-  const char* name;
-  const char* json;     // the scenario file's text
-  const char* path;     // the JSON path the message must name
-  const char* expected; // a fragment of what the message says was expected
+  std::string name;      // the file name
+  std::string path;      // the JSON path the message must name ("" or "/": none)
+  std::string expected;  // a fragment of what the message says was expected
+  int exit = 2;
+  int validate_exit = 2;
+  std::string out;       // "" : a fresh scratch directory
+  std::string names;     // "" : the scenario file
+  bool absent = false;
 };
+
+std::filesystem::path bad_dir() { return source_path("tests/data/bad"); }
+
+std::vector<BadCase> load_bad_cases() {
+  const auto manifest = io::parse_json_strict(read_file(bad_dir() / "expected.json"), "expected.json");
+  std::vector<BadCase> cases;
+  for (const auto& [name, e] : manifest.items()) {
+    BadCase c;
+    c.name = name;
+    c.path = e.at("path").get<std::string>();
+    c.expected = e.at("expected").get<std::string>();
+    c.exit = e.value("exit", 2);
+    c.validate_exit = e.value("validate_exit", c.exit);
+    c.out = e.value("out", std::string());
+    c.names = e.value("names", std::string());
+    c.absent = e.value("absent", false);
+    cases.push_back(c);
+  }
+  return cases;
+}
 
 // A valid base to break in one place each.
 const char* kBase = R"({"failure": {"case": 1}, "controller": {"type": "open_loop"}, "simulation": {"duration": 0.01}})";
-
-const BadCase kCases[] = {
-    {"UnknownTopLevelKey", R"({"simulaton": {}})", "/simulaton", "unknown key"},
-    {"UnknownNestedKey", R"({"airframe": {"mas": 1.6}})", "/airframe/mas", "unknown key"},
-    {"UnknownIntegratorKey", R"({"simulation": {"integrator": {"rtoll": 1e-8}}})", "/simulation/integrator/rtoll", "unknown key"},
-    {"WrongTypeString", R"({"airframe": {"mass": "1.6"}})", "/airframe/mass", "expected a number"},
-    {"WrongTypeObject", R"({"initial_state": []})", "/initial_state", "expected an object"},
-    {"WrongLength", R"({"failure": {"case": 4}, "cost": {"state_weights": [1,1,1,0.1,0.1,0.1,0.1,0.1,1,0,30,30]}})",
-     "/cost/state_weights", "expected 13 numbers, got 12"},
-    {"WrongLengthQuaternion", R"({"initial_state": {"quaternion": [1, 0, 0]}})", "/initial_state/quaternion", "expected 4 numbers, got 3"},
-    {"NonFiniteNumber", R"({"airframe": {"gravity": 1e999}})", "/airframe/gravity", "expected a finite number"},
-    {"NonFiniteInArray", R"({"initial_state": {"velocity": [0, -1e400, 0]}})", "/initial_state/velocity/1", "expected a finite number"},
-    {"NonPositiveMass", R"({"airframe": {"mass": 0}})", "/airframe/mass", "expected a mass > 0"},
-    {"NegativeMass", R"({"airframe": {"mass": -1.6}})", "/airframe/mass", "expected a mass > 0"},
-    {"NonPositiveArmLength", R"({"airframe": {"arm_length": 0}})", "/airframe/arm_length", "expected an arm length > 0"},
-    {"AsymmetricInertia", R"({"airframe": {"inertia": [[0.0366, 0.001, 0.0065], [0, 0.0327, 0.0046], [0.0065, 0.0046, 0.0187]]}})",
-     "/airframe/inertia", "expected a symmetric matrix"},
-    {"IndefiniteInertia", R"({"airframe": {"inertia": {"Ixx": 0.0366, "Iyy": 0.0327, "Izz": 0.0187, "Iyz": 0.05}}})",
-     "/airframe/inertia", "expected a positive definite matrix"},
-    {"InertiaNotAMatrix", R"({"airframe": {"inertia": [1, 2, 3]}})", "/airframe/inertia/0", "expected 3 numbers"},
-    {"UminAboveUmax", R"({"airframe": {"u_min": 6, "u_max": 5}})", "/airframe/u_max", "expected u_max > u_min"},
-    {"UminEqualsUmax", R"({"airframe": {"u_min": 6, "u_max": 6}})", "/airframe/u_max", "expected u_max > u_min"},
-    {"RotorIndexTooHigh", R"({"failure": {"stopped_rotors": [1, 7]}})", "/failure/stopped_rotors/1", "expected a rotor number 1..6"},
-    {"RotorIndexZero", R"({"failure": {"stopped_rotors": [0]}})", "/failure/stopped_rotors/0", "expected a rotor number 1..6"},
-    {"RotorListedTwice", R"({"failure": {"stopped_rotors": [2, 2]}})", "/failure/stopped_rotors/1", "listed twice"},
-    {"AllRotorsStopped", R"({"failure": {"stopped_rotors": [1, 2, 3, 4, 5, 6]}})", "/failure/stopped_rotors", "at least one rotor"},
-    {"FailureCaseTooHigh", R"({"failure": {"case": 8}})", "/failure/case", "expected an integer 1..7"},
-    {"FailureCaseZero", R"({"failure": {"case": 0}})", "/failure/case", "expected an integer 1..7"},
-    {"FailureCaseNotInteger", R"({"failure": {"case": 1.5}})", "/failure/case", "expected an integer"},
-    {"CaseAndRotors", R"({"failure": {"case": 1, "stopped_rotors": [6]}})", "/failure/stopped_rotors", "not both"},
-    {"NegativeDuration", R"({"simulation": {"duration": -1}})", "/simulation/duration", "expected a number > 0"},
-    {"ZeroTimeStep", R"({"controller": {"dt": 0}})", "/controller/dt", "expected a number > 0"},
-    {"UnknownControllerType", R"({"controller": {"type": "pid"}})", "/controller/type", "expected one of \"open_loop\""},
-    {"ThrustsWrongLength", R"({"controller": {"thrusts": [1, 2, 3, 4, 5]}})", "/controller/thrusts", "expected 6 numbers, got 5"},
-    {"ZeroQuaternion", R"({"initial_state": {"quaternion": [0, 0, 0, 0]}})", "/initial_state/quaternion", "non-zero quaternion"},
-    {"NegativeWeight", R"({"cost": {"input_weights": [1, 1, -1, 1, 1, 0]}})", "/cost/input_weights", "expected weights >= 0"},
-    {"BadIntegrator", R"({"simulation": {"integrator": {"method": "rk45"}}})", "/simulation/integrator/method", "expected one of"},
-    {"DuplicateKey", R"({"airframe": {"mass": 1.6, "mass": 2.0}})", "/airframe/mass", "duplicate key"},
-    {"TopLevelNotObject", R"([1, 2])", "/", "expected an object, got an array of 2"},
-    {"TruncatedJson", R"({"airframe": {"mass": 1.6)", "", "invalid JSON"},
-    {"NaNSpelledAsString", R"({"airframe": {"mass": "NaN"}})", "/airframe/mass", "expected a number"},
-};
 
 class ScenarioValidation : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(ScenarioValidation, NamesPathExitsTwoWritesNothing) {
   const BadCase& c = GetParam();
   const auto dir = scratch_dir();
-  const auto file = dir / (std::string(c.name) + ".json");
-  write_file(file, c.json);
-  const auto out = dir / "out";
+  const auto file = bad_dir() / c.name;
+  ASSERT_EQ(std::filesystem::exists(file), !c.absent) << file;
+  const auto out = c.out.empty() ? dir / "out" : std::filesystem::path(c.out);
+  const bool out_existed = std::filesystem::exists(out);
   const CliResult r = run_cli({"run", file.string(), "--out", out.string()});
-  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(r.code, c.exit) << r.err;
   const std::string expected_prefix = file.string() + ": " + c.path;
-  EXPECT_NE(r.err.find(file.string()), std::string::npos) << r.err;
-  if (std::string(c.path).size() > 1) {
+  EXPECT_NE(r.err.find(c.names.empty() ? file.string() : c.names), std::string::npos) << r.err;
+  if (c.path.size() > 1) {
     EXPECT_NE(r.err.find(expected_prefix + ":"), std::string::npos) << r.err;
   }
   EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
-  EXPECT_FALSE(std::filesystem::exists(out)) << "a bad input must write nothing";
+  if (!out_existed) {
+    EXPECT_FALSE(std::filesystem::exists(out)) << "a bad input must write nothing";
+  } else {
+    EXPECT_FALSE(std::filesystem::exists(out / "trace.csv"));
+    EXPECT_FALSE(std::filesystem::exists(out / "summary.json"));
+  }
   EXPECT_TRUE(r.out.empty()) << r.out;
-  // validate agrees with run.
+  // validate agrees with run (a bad file), or accepts what only run refuses (limits, outputs).
   const CliResult v = run_cli({"validate", file.string()});
-  EXPECT_EQ(v.code, 2);
-  EXPECT_EQ(v.err.substr(v.err.find(':') + 2), r.err.substr(r.err.find(':') + 2));
+  EXPECT_EQ(v.code, c.validate_exit) << v.err;
+  if (c.validate_exit == 2) {
+    EXPECT_EQ(v.err.substr(v.err.find(':') + 2), r.err.substr(r.err.find(':') + 2));
+  }
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryError, ScenarioValidation, ::testing::ValuesIn(kCases),
-                         [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(EveryError, ScenarioValidation, ::testing::ValuesIn(load_bad_cases()),
+                         [](const auto& info) { return info.param.name.substr(0, info.param.name.find('.')); });
+
+TEST(ScenarioValidationBase, EveryHostileFileIsInTheManifest) {
+  std::set<std::string> listed, present;
+  for (const auto& c : load_bad_cases())
+    if (!c.absent) listed.insert(c.name);
+  for (const auto& e : std::filesystem::directory_iterator(bad_dir()))
+    if (e.path().filename() != "expected.json") present.insert(e.path().filename().string());
+  EXPECT_EQ(listed, present);
+  EXPECT_GE(present.size(), 40u);
+}
 
 TEST(ScenarioValidationBase, TheBaseIsValid) {
   const auto dir = scratch_dir();
   write_file(dir / "base.json", kBase);
   const CliResult r = run_cli({"validate", (dir / "base.json").string()});
   EXPECT_EQ(r.code, 0) << r.err;
-}
-
-TEST(ScenarioValidationBase, MissingFileIsNamed) {
-  const auto dir = scratch_dir();
-  const CliResult r = run_cli({"run", (dir / "nope.json").string(), "--out", (dir / "out").string()});
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("nope.json: no such file"), std::string::npos) << r.err;
-  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
 }
 
 TEST(ScenarioValidationBase, SetOverrideIsValidatedLikeTheFile) {

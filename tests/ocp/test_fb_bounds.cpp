@@ -7,6 +7,7 @@
 #include "model/quaternion_model.hpp"
 #include "ocp/problem.hpp"
 #include "support/finite_difference.hpp"
+#include "support/stage_jacobian_check.hpp"
 
 namespace hexmpc::ocp {
 namespace {
@@ -102,24 +103,12 @@ TEST(OcpFischerBurmeister, StageJacobianMatchesFiniteDifferencesOfTheResidual) {
   std::uniform_real_distribution<double> l(-2.0, 2.0);
   for (int n = 0; n < 100; ++n) {
     const auto P = fb_problem(rng, kFailures[n % 4], 0.01 + 0.1 * (n % 5));
-    const int m = P.stage_dimension();
     const State x = random_state(rng);
     State lambda;
     for (int i = 0; i < 13; ++i) lambda[i] = l(rng);
     const Eigen::VectorXd stage = random_stage(P.working_count(), rng);
     const StageReference p = P.parameter(0.0);
-    StageMatrix J;
-    P.optimality_stage_jacobian(stage, J);
-    for (int k = 0; k < m; ++k) {
-      const Eigen::VectorXd fd = test::central_gradient_n(
-          [&](const Eigen::VectorXd& s) {
-            Eigen::VectorXd F(m);
-            P.optimality_stage(x, lambda, s, p, F);
-            return F[k];
-          },
-          stage);
-      EXPECT_LT(test::relative_error(Eigen::VectorXd(J.row(k).transpose()), fd), kTolerance) << "sample " << n;
-    }
+    test::expect_stage_jacobian_matches_finite_differences(P, x, lambda, stage, p, kTolerance, n);
   }
 }
 

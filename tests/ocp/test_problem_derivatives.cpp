@@ -9,6 +9,7 @@
 #include "model/quaternion_model.hpp"
 #include "ocp/problem.hpp"
 #include "support/finite_difference.hpp"
+#include "support/stage_jacobian_check.hpp"
 
 namespace hexmpc::ocp {
 namespace {
@@ -213,23 +214,11 @@ TEST(OcpQuaternionProblem, StageJacobianMatchesFiniteDifferencesOfTheResidual) {
   std::mt19937 rng(45);
   for (int n = 0; n < 50; ++n) {
     const auto P = random_problem<QuaternionModel>(rng, kFailures[n % 4]);
-    const int m = P.stage_dimension();
     const State x = random_state<QuaternionModel>(rng);
     const State lambda = random_costate<QuaternionModel>(rng);
     const Eigen::VectorXd stage = random_stage(P.layout(), P.thrust_bounds(), rng);
     const StageReference p = P.parameter(0.0);
-    StageMatrix J;
-    P.optimality_stage_jacobian(stage, J);
-    for (int k = 0; k < m; ++k) {
-      const Eigen::VectorXd fd = test::central_gradient_n(
-          [&](const Eigen::VectorXd& s) {
-            Eigen::VectorXd F(m);
-            P.optimality_stage(x, lambda, s, p, F);
-            return F[k];
-          },
-          stage);
-      EXPECT_LT(test::relative_error(Eigen::VectorXd(J.row(k).transpose()), fd), kTolerance) << "sample " << n;
-    }
+    test::expect_stage_jacobian_matches_finite_differences(P, x, lambda, stage, p, kTolerance, n);
   }
 }
 

@@ -1,0 +1,180 @@
+#include "sim/sensors.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "model/attitude.hpp"
+
+namespace hexmpc::sim {
+
+namespace {
+
+std::uint64_t splitmix64(std::uint64_t& s) {
+  std::uint64_t z = (s += 0x9E3779B97F4A7C15ULL);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+
+constexpr double kTwoPi = 6.28318530717958647692;
+
+}  // namespace
+
+NormalNoise::NormalNoise(std::uint64_t seed) {
+  std::uint64_t s = seed;
+  for (auto& w : s_) w = splitmix64(s);
+}
+
+double NormalNoise::uniform() {
+  // xoshiro256**: the top 53 bits as a double in [0, 1), shifted to (0, 1).
+  const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
+  const std::uint64_t t = s_[1] << 17;
+  s_[2] ^= s_[0];
+  s_[3] ^= s_[1];
+  s_[1] ^= s_[2];
+  s_[0] ^= s_[3];
+  s_[2] ^= t;
+  s_[3] = rotl(s_[3], 45);
+  return (static_cast<double>(result >> 11) + 0.5) * 0x1.0p-53;
+}
+
+double NormalNoise::operator()() {
+  if (has_spare_) {
+    has_spare_ = false;
+    return spare_;
+  }
+  const double r = std::sqrt(-2.0 * std::log(uniform()));
+  const double a = kTwoPi * uniform();
+  spare_ = r * std::sin(a);
+  has_spare_ = true;
+  return r * std::cos(a);
+}
+
+Sensors::Sensors(const SensorSettings& settings, double dt) : settings_(settings), dt_(dt), noise_(settings.seed) {
+  double longest = dt;
+  for (const SensorChannel* c : {&settings.position, &settings.attitude, &settings.body_rates}) {
+    if (c->rate > 0.0) longest = std::max(longest, 1.0 / c->rate);
+  }
+  // Enough true states to reach back past the delay and two samples of the slowest channel.
+  const auto capacity = static_cast<std::size_t>(std::ceil((settings.delay + 2.0 * longest) / dt)) + 4;
+  history_.resize(settings.ideal ? 1 : capacity);
+}
+
+std::vector<std::string> sensor_columns(const SensorSettings& settings) {
+  if (settings.ideal) return {};
+  std::vector<std::string> c;
+  for (const char* n : {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "q0", "q1", "q2", "q3"}) {
+    c.push_back(std::string(n) + "_meas");
+  }
+  return c;
+}
+
+long Sensors::latest_index(const SensorChannel& c, double t) const {
+  const double s = t - settings_.delay;
+  const double per_second = c.rate > 0.0 ? c.rate : 1.0 / dt_;
+  // The tolerance keeps instants that land on a control sample from slipping by rounding.
+  const double k = std::floor(s * per_second + 1e-6);
+  return k < 0.0 ? -1 : static_cast<long>(k);
+}
+
+double Sensors::sample_time(const SensorChannel& c, long index) const {
+  return c.rate > 0.0 ? static_cast<double>(index) / c.rate : static_cast<double>(index) * dt_;
+}
+
+Sensors::State Sensors::truth_at(double s) const {
+  // Walk back from the newest state to the pair that brackets s.
+  const std::size_t cap = history_.size();
+  auto at = [&](std::size_t back) -> const Sample& { return history_[(head_ + cap - 1 - back) % cap]; };
+  const Sample* newer = &at(0);
+  if (s >= newer->t) return newer->x;
+  for (std::size_t b = 1; b < count_; ++b) {
+    const Sample& older = at(b);
+    if (s >= older.t) {
+      const double w = (s - older.t) / (newer->t - older.t);
+      State x = (1.0 - w) * older.x + w * newer->x;
+      x.segment<4>(9).normalize();
+      return x;
+    }
+    newer = &older;
+  }
+  return newer->x;  // before the oldest kept state: only at the start (s <= 0)
+}
+
+const Sensors::State& Sensors::measure(double t, const State& x) {
+  if (settings_.ideal) {
+    reading_ = x;
+    return reading_;
+  }
+  history_[head_] = {t, x};
+  head_ = (head_ + 1) % history_.size();
+  count_ = std::min(count_ + 1, history_.size());
+  if (position_index_ == -2) reading_ = x;  // first call: every channel starts from x(0)
+
+  const auto draw3 = [&](double std) {
+    Vec3 n = Vec3::Zero();
+    if (std > 0.0) n = Vec3(noise_(), noise_(), noise_()) * std;
+    return n;
+  };
+
+  // Position and velocity.
+  const SensorChannel& pc = settings_.position;
+  const long pi = latest_index(pc, t);
+  if (pi < 0) {
+    position_index_ = -1;
+  } else if (pi > position_index_) {
+    const double s = sample_time(pc, pi);
+    const State xs = truth_at(s);
+    if (settings_.velocity == VelocitySource::position_difference && pi > position_index_ + 1 &&
+        have_previous_position_) {
+      // More than one position instant passed since the last reading: the difference uses the
+      // instant just before this one, sampled (with its own noise) now.
+      previous_position_t_ = sample_time(pc, pi - 1);
+      previous_position_ = truth_at(previous_position_t_).head<3>() + draw3(pc.noise_std);
+    } else if (have_previous_position_) {
+      previous_position_ = position_;
+      previous_position_t_ = position_t_;
+    }
+    position_ = xs.head<3>() + draw3(pc.noise_std);
+    position_t_ = s;
+    reading_.head<3>() = position_;
+    if (settings_.velocity == VelocitySource::true_state) {
+      reading_.segment<3>(3) = xs.segment<3>(3) + draw3(settings_.velocity_noise_std);
+    } else if (have_previous_position_) {
+      reading_.segment<3>(3) = (position_ - previous_position_) / (position_t_ - previous_position_t_);
+    } else {
+      reading_.segment<3>(3) = xs.segment<3>(3);  // no earlier position yet: the true velocity
+    }
+    have_previous_position_ = true;
+    position_index_ = pi;
+  }
+
+  // Attitude: Euler angles (A.8-A.10) plus noise, converted back to a quaternion (A.7); the sign
+  // is kept on the side of the previous reading, as an estimator that tracks it would.
+  const SensorChannel& ac = settings_.attitude;
+  const long ai = latest_index(ac, t);
+  if (ai >= 0 && ai > attitude_index_) {
+    Vec4 q = truth_at(sample_time(ac, ai)).segment<4>(9);
+    if (ac.noise_std > 0.0) {
+      q = model::euler_to_quaternion(model::quaternion_to_euler(q) + draw3(ac.noise_std));
+      if (q.dot(reading_.segment<4>(9)) < 0.0) q = -q;
+    }
+    reading_.segment<4>(9) = q;
+    attitude_index_ = ai;
+  } else if (ai < 0) {
+    attitude_index_ = -1;
+  }
+
+  const SensorChannel& rc = settings_.body_rates;
+  const long ri = latest_index(rc, t);
+  if (ri >= 0 && ri > rates_index_) {
+    reading_.segment<3>(6) = truth_at(sample_time(rc, ri)).segment<3>(6) + draw3(rc.noise_std);
+    rates_index_ = ri;
+  } else if (ri < 0) {
+    rates_index_ = -1;
+  }
+  return reading_;
+}
+
+}  // namespace hexmpc::sim

@@ -1,0 +1,94 @@
+#pragma once
+// What the controller sees of the state (Sec. 5.1). On the Firefly, positions came from motion
+// capture at 20 Hz, velocity was the difference of the two latest positions, and the IMU gave
+// Euler angles and body rates at 700 Hz; the Euler angles were converted into a quaternion.
+// Each channel here samples the true state on its own clock, holds the sample until the next
+// one, and may add white noise; every reading may be delayed. With no channel set up
+// (SensorSettings::ideal) the controller sees the true state at each control sample.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "model/quaternion_model.hpp"
+
+namespace hexmpc::sim {
+
+struct SensorChannel {
+  double rate = 0.0;       // samples per second; 0: one sample at every control sample
+  double noise_std = 0.0;  // standard deviation of white noise on each component (0: none)
+};
+
+enum class VelocitySource {
+  true_state,          // the true velocity, sampled with the position channel's clock
+  position_difference  // (p_k - p_k-1) / (t_k - t_k-1) of the two latest position samples
+};
+
+struct SensorSettings {
+  bool ideal = true;  // the controller sees the true state; everything below is ignored
+  SensorChannel position;    // [m]
+  VelocitySource velocity = VelocitySource::position_difference;
+  double velocity_noise_std = 0.0;  // [m/s], true_state only (a difference carries the position noise)
+  SensorChannel attitude;    // noise on roll, pitch and yaw [rad], before the conversion (A.7)
+  SensorChannel body_rates;  // [rad/s]
+  double delay = 0.0;        // every reading is this old when the controller gets it [s]
+  std::uint64_t seed = 1;    // of the noise; the same seed gives the same noise
+};
+
+/// Deterministic normal deviates: splitmix64-seeded xoshiro256** and the Box-Muller transform,
+/// fully specified here so the noise does not depend on the standard library's distributions.
+class NormalNoise {
+ public:
+  explicit NormalNoise(std::uint64_t seed);
+  double operator()();  // one N(0, 1) deviate
+
+ private:
+  double uniform();  // in (0, 1)
+  std::uint64_t s_[4];
+  double spare_ = 0.0;
+  bool has_spare_ = false;
+};
+
+/// Trace columns of the reading: x_meas ... q3_meas (none when ideal).
+std::vector<std::string> sensor_columns(const SensorSettings& settings);
+
+class Sensors {
+ public:
+  using State = model::QuaternionModel::State;
+
+  /// `dt` is the control sample period; the readings are built from the true states passed to
+  /// measure() at the control samples, interpolated linearly (quaternions: then normalised)
+  /// between them at each channel's sample instants.
+  Sensors(const SensorSettings& settings, double dt);
+
+  const SensorSettings& settings() const { return settings_; }
+
+  /// The reading at control sample t from the true state x there. Call once per sample with
+  /// increasing t. Before the first sample of a channel exists (t < delay), the channel reads
+  /// the state at t = 0, and a differenced velocity reads the initial velocity.
+  const State& measure(double t, const State& x);
+
+
+ private:
+  struct Sample {
+    double t;
+    State x;
+  };
+  State truth_at(double s) const;  // interpolated from the history
+  // Index of the latest sample instant <= (t - delay) on a channel's clock, -1 before the first.
+  long latest_index(const SensorChannel& c, double t) const;
+  double sample_time(const SensorChannel& c, long index) const;
+
+  SensorSettings settings_;
+  double dt_;
+  std::vector<Sample> history_;  // ring buffer of true states at control samples
+  std::size_t head_ = 0, count_ = 0;
+  NormalNoise noise_;
+  long position_index_ = -2, attitude_index_ = -2, rates_index_ = -2;
+  double position_t_ = 0.0;
+  Vec3 position_ = Vec3::Zero(), previous_position_ = Vec3::Zero();
+  double previous_position_t_ = 0.0;
+  bool have_previous_position_ = false;
+  State reading_ = State::Zero();
+};
+
+}  // namespace hexmpc::sim

@@ -1,0 +1,75 @@
+#pragma once
+// A controller switch in flight (Sec. 5, FTO): the first controller flies until the switch time,
+// then the second takes over from the state measured at that sample. The second controller has
+// not run before, so its first control() call is its own start-up (for C/GMRES, the Newton solve
+// of (17) at that state with the horizon (16) growing from zero again). Both controllers must
+// log the same trace columns; a column "controller" says which one is flying (0 or 1).
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sim/controller.hpp"
+#include "model/types.hpp"
+
+namespace hexmpc::sim {
+
+class SwitchingController final : public Controller {
+ public:
+  SwitchingController(std::unique_ptr<Controller> first, std::unique_ptr<Controller> second, double switch_time)
+      : first_(std::move(first)), second_(std::move(second)), switch_time_(switch_time),
+        columns_(first_->extra_columns().size()) {
+    if (first_->extra_columns() != second_->extra_columns()) {
+      throw std::invalid_argument("controllers of a switch must log the same trace columns");
+    }
+  }
+
+  std::string name() const override { return first_->name() + " -> " + second_->name(); }
+
+  ControlOutput control(double t, const State& measured) override {
+    const bool now = !switched_ && t >= switch_time_ - 1e-9;
+    if (now) {
+      switched_ = true;
+      switched_at_ = t;
+    }
+    ControlOutput out = active().control(t, measured);
+    if (now) {
+      command_before_switch_ = last_command_;
+      command_at_switch_ = out.thrusts;
+    }
+    last_command_ = out.thrusts;
+    return out;
+  }
+
+  std::vector<std::string> extra_columns() const override {
+    auto c = first_->extra_columns();
+    c.push_back("controller");
+    return c;
+  }
+  void extra_values(double* out) const override {
+    active().extra_values(out);
+    out[columns_] = switched_ ? 1.0 : 0.0;
+  }
+
+  bool switched() const { return switched_; }
+  double switched_at() const { return switched_at_; }  // the sample the second took over at
+  double switch_time() const { return switch_time_; }
+  /// The commands of the last sample before the switch (first controller) and of the first after.
+  const Thrusts& command_before_switch() const { return command_before_switch_; }
+  const Thrusts& command_at_switch() const { return command_at_switch_; }
+  const Controller& first() const { return *first_; }
+  const Controller& second() const { return *second_; }
+
+ private:
+  Controller& active() { return switched_ ? *second_ : *first_; }
+  const Controller& active() const { return switched_ ? *second_ : *first_; }
+
+  std::unique_ptr<Controller> first_, second_;
+  double switch_time_;
+  std::size_t columns_;  // of each controller's own columns
+  bool switched_ = false;
+  double switched_at_ = 0.0;
+  Thrusts last_command_ = Thrusts::Zero(), command_before_switch_ = Thrusts::Zero(), command_at_switch_ = Thrusts::Zero();
+};
+
+}  // namespace hexmpc::sim

@@ -1,0 +1,176 @@
+// Runs that end early: the plant integrator fails (CVODE), or the real binary is killed by SIGINT
+// or SIGTERM mid-run. Each must exit with its own documented code (4, 130, 143), say in the
+// summary what happened and where, keep a complete trace up to then (every row full and finite)
+// and leave no temporary files. (A diverging controller: CgmresRun.PaperCase1AtKmax5DivergesAndSaysWhere.)
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "support/cli.hpp"
+
+namespace hexmpc::test {
+namespace {
+
+using nlohmann::json;
+
+std::vector<std::vector<std::string>> read_rows(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+/// The trace is whole: a header, every row as wide as it and all numbers finite, the last row
+/// at the time the summary says the run ended, as many rows as the summary counts.
+void expect_complete_trace(const std::filesystem::path& dir, const json& summary) {
+  const auto rows = read_rows(dir / "trace.csv");
+  ASSERT_GE(rows.size(), 2u) << "a header and at least the first sample";
+  const std::size_t width = rows.front().size();
+  EXPECT_EQ(rows.front().front(), "t");
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    ASSERT_EQ(rows[k].size(), width) << "row " << k;
+    for (const auto& cell : rows[k]) {
+      std::size_t used = 0;
+      const double v = std::stod(cell, &used);
+      EXPECT_EQ(used, cell.size()) << "row " << k << ": " << cell;
+      EXPECT_TRUE(std::isfinite(v)) << "row " << k << ": " << cell;
+    }
+  }
+  EXPECT_DOUBLE_EQ(std::stod(rows.back()[0]), summary["ended_at"]["t"].get<double>());
+  EXPECT_EQ(static_cast<long>(rows.size()) - 1, summary["trace"]["rows"].get<long>());
+  EXPECT_EQ(summary["trace"]["columns"].size(), width);
+}
+
+void expect_no_temporary_files(const std::filesystem::path& dir) {
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+    EXPECT_NE(e.path().filename().string().front(), '.') << e.path();
+  }
+}
+
+TEST(NumericalFaults, IntegratorFailureExitsFourAndKeepsTheTrace) {
+  // One CVODE step per sample cannot cover 1 ms at rtol 1e-10: CV_TOO_MUCH_WORK in the first sample.
+  const auto dir = scratch_dir();
+  const CliResult r = run_cli({"run", source_path("configs/hover.json").string(), "--out", dir.string(), "--set",
+                               "/simulation/integrator/max_steps=1", "--set", "/output/trace_every=1"});
+  ASSERT_EQ(r.code, 4) << r.out << r.err;
+  EXPECT_NE(r.err.find("integrator_failed"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  const json s = json::parse(read_file(dir / "summary.json"));
+  EXPECT_EQ(s["status"], "integrator_failed");
+  EXPECT_NE(s["message"].get<std::string>().find("max_steps"), std::string::npos) << s["message"];
+  EXPECT_EQ(s["ended_at"]["t"], 0.0);
+  EXPECT_EQ(s["ended_at"]["step"], 0);
+  EXPECT_EQ(s["ended_at"]["samples_completed"], 0);
+  expect_complete_trace(dir, s);
+  expect_no_temporary_files(dir);
+}
+
+TEST(NumericalFaults, IntegratorFailureLaterInTheRunNamesTheTime) {
+  // Enough steps for the smooth start, too few once the open-loop thrust steps up at t = 0.05 s
+  // (a restart at the input jump needs a fresh, tiny first step).
+  const auto dir = scratch_dir();
+  write_file(dir / "u.csv", "t,u1,u2,u3,u4,u5,u6\n0,2.62908,2.62908,2.62908,2.62908,2.62908,2.62908\n"
+                            "0.05,6,0,6,0,6,0\n");
+  write_file(dir / "s.json", R"({"controller": {"schedule": "u.csv"}, "simulation": {"duration": 0.2,
+    "integrator": {"max_steps": 3}},
+    "initial_state": {"velocity": [0,0,0], "angular_velocity": [0,0,0], "quaternion": [1,0,0,0]}})");
+  const CliResult r = run_cli({"run", (dir / "s.json").string(), "--out", (dir / "o").string()});
+  ASSERT_EQ(r.code, 4) << r.out << r.err;
+  const json s = json::parse(read_file(dir / "o" / "summary.json"));
+  EXPECT_EQ(s["status"], "integrator_failed");
+  EXPECT_DOUBLE_EQ(s["ended_at"]["t"].get<double>(), 0.05);  // the sample that starts at the jump
+  EXPECT_EQ(s["ended_at"]["step"], 50);
+  EXPECT_EQ(s["ended_at"]["samples_completed"], 50);
+  EXPECT_NE(s["message"].get<std::string>().find("sample [0.05, 0.051]"), std::string::npos) << s["message"];
+  expect_complete_trace(dir / "o", s);
+  expect_no_temporary_files(dir / "o");
+}
+
+struct SignalCase {
+  int signal;
+  int exit_code;
+  const char* name;
+};
+
+class KilledMidRun : public ::testing::TestWithParam<SignalCase> {};
+
+// The real binary (not the in-process runner: the signal must reach a process of its own), on the
+// recommended case 1 (20 s of C/GMRES at 1 ms): once the trace's temporary file has rows, the
+// signal; the run stops after the current sample and writes what it has.
+TEST_P(KilledMidRun, ExitsWithItsCodeAndKeepsACompleteTrace) {
+  const SignalCase& c = GetParam();
+  const auto dir = scratch_dir();
+  const auto out = dir / "out";
+  const std::string binary = HEXMPC_BINARY, config = source_path("configs/recommended/case1.json").string();
+  const std::string out_s = out.string(), log_out = (dir / "stdout").string(), log_err = (dir / "stderr").string();
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int o = ::open(log_out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int e = ::open(log_err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (o < 0 || e < 0) ::_exit(126);
+    ::dup2(o, 1);
+    ::dup2(e, 2);
+    ::execl(binary.c_str(), "hexmpc", "run", config.c_str(), "--out", out_s.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Wait for rows in the temporary trace (.trace.csv.<pid>.tmp): the closed loop is running.
+  bool running = false;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  while (!running && std::chrono::steady_clock::now() < deadline) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(out, ec)) {
+      for (const auto& e : std::filesystem::directory_iterator(out, ec)) {
+        if (e.path().filename().string().rfind(".trace.csv.", 0) == 0 && std::filesystem::file_size(e.path(), ec) > 4096) {
+          running = true;
+        }
+      }
+    }
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid) FAIL() << "hexmpc ended before the signal: " << read_file(log_err);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_TRUE(running) << "no trace rows after 300 s";
+  ASSERT_EQ(::kill(pid, c.signal), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  EXPECT_EQ(WEXITSTATUS(status), c.exit_code) << read_file(log_err);
+
+  const std::string err = read_file(log_err);
+  EXPECT_NE(err.find("recommended-case1: interrupted at t = "), std::string::npos) << err;
+  EXPECT_NE(err.find(std::string("[") + c.name + "]"), std::string::npos) << err;
+  const json s = json::parse(read_file(out / "summary.json"));
+  EXPECT_EQ(s["status"], "interrupted");
+  EXPECT_NE(s["message"].get<std::string>().find("interrupted by a signal"), std::string::npos) << s["message"];
+  const double t_end = s["ended_at"]["t"].get<double>();
+  EXPECT_GT(t_end, 0.0);
+  EXPECT_LT(t_end, 20.0);
+  EXPECT_EQ(s["ended_at"]["samples_completed"], s["ended_at"]["step"]);
+  EXPECT_EQ(s["trace"]["rows"].get<long>(), s["ended_at"]["step"].get<long>() + 1);  // trace_every = 1
+  expect_complete_trace(out, s);
+  expect_no_temporary_files(out);
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, KilledMidRun,
+                         ::testing::Values(SignalCase{SIGINT, 130, "SIGINT"}, SignalCase{SIGTERM, 143, "SIGTERM"}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace hexmpc::test
