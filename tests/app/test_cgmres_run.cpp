@@ -12,19 +12,6 @@ namespace {
 
 using nlohmann::json;
 
-std::vector<std::vector<std::string>> read_csv(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::vector<std::vector<std::string>> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) cells.push_back(c);
-    rows.push_back(cells);
-  }
-  return rows;
-}
 
 TEST(CgmresRun, Case1RecoversFromATwentyDegreeTilt) {
   const auto dir = scratch_dir();
@@ -44,7 +31,7 @@ TEST(CgmresRun, Case1RecoversFromATwentyDegreeTilt) {
   EXPECT_EQ(s["timing"]["update_us"]["count"], 5001);
   EXPECT_GT(s["timing"]["update_us"]["median"].get<double>(), 0.0);
 
-  const auto rows = read_csv(dir / "trace.csv");
+  const auto rows = read_csv_cells(dir / "trace.csv");
   const auto& h = rows.front();
   ASSERT_EQ(h.size(), 37u);
   EXPECT_EQ(h[29], "u1_dummy");
@@ -74,7 +61,7 @@ TEST(CgmresRun, PaperCase1AtKmax5DivergesAndSaysWhere) {
   EXPECT_LT(t_end, 20.0);
   EXPECT_NE(s["message"].get<std::string>().find("residual_limit"), std::string::npos) << s["message"];
   EXPECT_GT(s["controller"]["max_opt_error"].get<double>(), 1e3);
-  const auto rows = read_csv(dir / "trace.csv");
+  const auto rows = read_csv_cells(dir / "trace.csv");
   ASSERT_GT(rows.size(), 2u);
   EXPECT_DOUBLE_EQ(std::stod(rows.back()[0]), t_end);  // the trace reaches the failing sample
   for (std::size_t k = 1; k < rows.size(); ++k) ASSERT_EQ(rows[k].size(), rows.front().size()) << "row " << k;

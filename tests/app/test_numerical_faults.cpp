@@ -21,24 +21,11 @@ namespace {
 
 using nlohmann::json;
 
-std::vector<std::vector<std::string>> read_rows(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::vector<std::vector<std::string>> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) cells.push_back(c);
-    rows.push_back(cells);
-  }
-  return rows;
-}
 
 /// The trace is whole: a header, every row as wide as it and all numbers finite, the last row
 /// at the time the summary says the run ended, as many rows as the summary counts.
 void expect_complete_trace(const std::filesystem::path& dir, const json& summary) {
-  const auto rows = read_rows(dir / "trace.csv");
+  const auto rows = read_csv_cells(dir / "trace.csv");
   ASSERT_GE(rows.size(), 2u) << "a header and at least the first sample";
   const std::size_t width = rows.front().size();
   EXPECT_EQ(rows.front().front(), "t");

@@ -2,16 +2,12 @@
 
 #include "sim/closed_loop.hpp"
 #include "sim/open_loop.hpp"
+#include "support/memory_trace.hpp"
 
 namespace hexmpc::sim {
 namespace {
 
-struct MemoryTrace final : TraceSink {
-  std::vector<std::string> columns;
-  std::vector<std::vector<double>> rows;
-  void begin(const std::vector<std::string>& c) override { columns = c; }
-  void row(const double* v, std::size_t n) override { rows.emplace_back(v, v + n); }
-};
+using test::MemoryTrace;
 
 Controller::State level() {
   Controller::State x = Controller::State::Zero();

@@ -4,6 +4,7 @@
 #include "sim/actuators.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/switching_controller.hpp"
+#include "support/memory_trace.hpp"
 
 namespace hexmpc::sim {
 namespace {
@@ -37,12 +38,7 @@ struct Constant final : Controller {
   void extra_values(double* out) const override { out[0] = tag; }
 };
 
-struct MemoryTrace final : TraceSink {
-  std::vector<std::string> columns;
-  std::vector<std::vector<double>> rows;
-  void begin(const std::vector<std::string>& c) override { columns = c; }
-  void row(const double* v, std::size_t n) override { rows.emplace_back(v, v + n); }
-};
+using test::MemoryTrace;
 
 TEST(SwitchingController, TheSecondTakesOverAtTheFirstSampleAtOrAfterTheSwitch) {
   const model::Airframe a;

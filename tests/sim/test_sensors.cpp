@@ -9,6 +9,7 @@
 #include "model/attitude.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/sensors.hpp"
+#include "support/memory_trace.hpp"
 
 namespace hexmpc::sim {
 namespace {
@@ -177,12 +178,7 @@ struct Spy final : Controller {
   }
 };
 
-struct MemoryTrace final : TraceSink {
-  std::vector<std::string> columns;
-  std::vector<std::vector<double>> rows;
-  void begin(const std::vector<std::string>& c) override { columns = c; }
-  void row(const double* v, std::size_t n) override { rows.emplace_back(v, v + n); }
-};
+using test::MemoryTrace;
 
 TEST(ClosedLoopSensing, TheControllerSeesOnlyTheReadingAndTheTraceLogsBoth) {
   const model::Airframe a;

@@ -47,6 +47,21 @@ inline std::string read_file(const std::filesystem::path& p) {
   return ss.str();
 }
 
+/// A CSV file's rows split at commas (no quoting: traces and results written by hexmpc).
+inline std::vector<std::vector<std::string>> read_csv_cells(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
 inline std::filesystem::path source_path(const std::string& rel) { return std::filesystem::path(HEXMPC_SOURCE_DIR) / rel; }
 
 }  // namespace hexmpc::test
