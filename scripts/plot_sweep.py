@@ -60,6 +60,16 @@ def label_value(v):
     return "%g" % f
 
 
+def tick_labels(values):
+    """Axis labels: numbers as %g; long values (whole JSON objects swept as one axis) cut to a
+    prefix and numbered, so that they stay distinct and readable."""
+    out = []
+    for k, v in enumerate(values):
+        label = label_value(v)
+        out.append(label if len(label) <= 16 else "%s... (#%d)" % (label[:12], k + 1))
+    return out
+
+
 def parameter_columns(fields, sweep):
     if sweep and isinstance(sweep.get("parameter_columns"), list):
         return [c for c in sweep["parameter_columns"] if c in fields]
@@ -126,9 +136,12 @@ def heatmap(rows, xcol, ycol, metric, title):
     cmap.set_bad("#dddddd")
     im = axes[0].imshow(np.ma.masked_invalid(rate), cmap=cmap, vmin=0, vmax=1, origin="lower", aspect="auto")
     fig.colorbar(im, ax=axes[0], fraction=0.046, pad=0.03, label="recovery rate")
+    # Narrow cells (many columns) get smaller annotations so neighbours do not overlap.
+    cell_font = 7 if len(xs) <= 6 else 5
     for j in range(len(ys)):
         for i in range(len(xs)):
-            axes[0].text(i, j, text[j][i], ha="center", va="center", fontsize=7,
+            label = text[j][i] if len(xs) <= 6 else text[j][i].replace("not recovered", "not\nrecovered")
+            axes[0].text(i, j, label, ha="center", va="center", fontsize=cell_font,
                          color=text_colour(im, rate[j, i]))
     axes[0].set_title("recovered (status 'recovered')", loc="left")
     finite = med[np.isfinite(med)]
@@ -144,14 +157,15 @@ def heatmap(rows, xcol, ycol, metric, title):
     for j in range(len(ys)):
         for i in range(len(xs)):
             if np.isfinite(med[j, i]):
-                axes[1].text(i, j, "%.3g" % med[j, i], ha="center", va="center", fontsize=7,
+                axes[1].text(i, j, "%.3g" % med[j, i], ha="center", va="center", fontsize=cell_font,
                              color=text_colour(im2, med[j, i]))
     axes[1].set_title("median %s" % metric, loc="left")
     for ax in axes:
         ax.set_xticks(range(len(xs)))
-        ax.set_xticklabels([label_value(v) for v in xs])
+        ax.set_xticklabels(tick_labels(xs))
         ax.set_yticks(range(len(ys)))
-        ax.set_yticklabels([label_value(v) for v in ys])
+        ax.set_yticklabels(tick_labels(ys), rotation=90 if max(len(t) for t in tick_labels(ys)) > 8 else 0,
+                           va="center")
         ax.set_xlabel(xcol)
         ax.set_ylabel(ycol)
         ax.grid(False)
