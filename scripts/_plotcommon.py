@@ -74,6 +74,24 @@ def status_colour(status):
     return STATUS_COLOURS.get(status, "#bbbbbb")
 
 
+def unwrap_finite(a):
+    """np.unwrap over the finite samples; non-finite samples stay NaN."""
+    out = np.full_like(a, np.nan)
+    ok = np.isfinite(a)
+    if ok.any():
+        out[ok] = np.unwrap(a[ok])
+    return out
+
+
+def get(d, *keys, default=None):
+    """d[k1][k2]... of nested JSON objects, or default where a key is missing."""
+    for k in keys:
+        if not isinstance(d, dict) or k not in d:
+            return default
+        d = d[k]
+    return d
+
+
 def read_json(path):
     with open(path) as f:
         return json.load(f)

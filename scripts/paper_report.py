@@ -21,6 +21,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import _plotcommon  # noqa: E402,F401  (finds a python3 with numpy, as the plot scripts do)
+from _plotcommon import get, unwrap_finite  # noqa: E402
 import numpy as np  # noqa: E402
 
 PAPER_CASES = range(1, 8)
@@ -42,20 +43,8 @@ def write_json(p, d):
     os.replace(tmp, p)
 
 
-def get(d, *keys, default=None):
-    for k in keys:
-        if not isinstance(d, dict) or k not in d:
-            return default
-        d = d[k]
-    return d
 
 
-def unwrap_finite(a):
-    out = np.full_like(a, np.nan)
-    ok = np.isfinite(a)
-    if ok.any():
-        out[ok] = np.unwrap(a[ok])
-    return out
 
 
 def trace_stats(trace, summary):

@@ -31,6 +31,7 @@ import textwrap
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import _plotcommon as pc  # noqa: E402  (re-executes with /usr/bin/python3 when matplotlib is missing)
 from _plotcommon import np, plt  # noqa: E402
+from _plotcommon import get, unwrap_finite  # noqa: E402
 
 STATE_SIZE = (8.0, 10.0)
 INPUT_SIZE = (9.0, 10.0)
@@ -47,21 +48,8 @@ def read_trace(path):
     return {name: data[:, i] for i, name in enumerate(header)}, header, data
 
 
-def unwrap_finite(a):
-    """np.unwrap over the finite samples; non-finite samples stay NaN."""
-    out = np.full_like(a, np.nan)
-    ok = np.isfinite(a)
-    if ok.any():
-        out[ok] = np.unwrap(a[ok])
-    return out
 
 
-def get(d, *keys, default=None):
-    for k in keys:
-        if not isinstance(d, dict) or k not in d:
-            return default
-        d = d[k]
-    return d
 
 
 def fmt_num(v, unit=""):
