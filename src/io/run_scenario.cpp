@@ -27,15 +27,17 @@ V to_vector(const std::array<double, N>& a) {
 
 }  // namespace
 
-ResolvedYawRate resolve_yaw_rate(const Scenario& s) {
+namespace {
+
+// Eq. (22) for a controller with the reference `in`, designed for `rotors` stopped.
+ResolvedYawRate resolve(const Scenario& s, const YawRateReference& in, const model::RotorFailure& rotors) {
   ResolvedYawRate y;
-  const YawRateReference& in = s.cost.yaw_rate;
   y.enabled = in.enabled;
   y.w3bar = in.w3bar;
   y.t_mid = in.t_mid;
   if (!in.enabled || !in.from_equilibrium) return y;
   const model::Airframe airframe(s.airframe);
-  const auto eq = equilibrium::solve_dynamic_equilibrium(airframe, s.failure.rotors, equilibrium::Settings{});
+  const auto eq = equilibrium::solve_dynamic_equilibrium(airframe, rotors, equilibrium::Settings{});
   y.equilibrium = {{"status", equilibrium::to_string(eq.status)}, {"message", eq.message}};
   if (eq.status != equilibrium::Status::found) {
     throw InputError(s.source, "/cost/yaw_rate_reference/w3bar",
@@ -50,6 +52,10 @@ ResolvedYawRate resolve_yaw_rate(const Scenario& s) {
   y.equilibrium["thrusts"] = std::vector<double>(eq.thrusts.data(), eq.thrusts.data() + 6);
   return y;
 }
+
+}  // namespace
+
+ResolvedYawRate resolve_yaw_rate(const Scenario& s) { return resolve(s, s.cost.yaw_rate, s.failure.rotors); }
 
 namespace {
 
@@ -110,10 +116,8 @@ std::unique_ptr<sim::Controller> make_controller(const Scenario& s, const Resolv
   if (!s.nominal_cost) return make_cgmres(s, s.cost, s.failure.rotors, yaw, "/controller", c.cgmres.alpha);
   // Sec. 5: the six-rotor controller flies first (NO: throughout; FTO: until the switch).
   const CostSection& n = *s.nominal_cost;
-  ResolvedYawRate nominal_yaw;
-  nominal_yaw.enabled = n.yaw_rate.enabled;
-  nominal_yaw.w3bar = n.yaw_rate.w3bar;
-  nominal_yaw.t_mid = n.yaw_rate.t_mid;
+  // (The parser refuses "equilibrium" here: a six-rotor vehicle hovers without spinning.)
+  const ResolvedYawRate nominal_yaw = resolve(s, n.yaw_rate, model::RotorFailure{});
   auto nominal = make_cgmres(s, n, model::RotorFailure{}, nominal_yaw, "/nominal_controller", c.cgmres.alpha);
   if (!s.controller_switch.enabled) return nominal;
   // The controller switched to starts as at t = 0 (Algorithm 1, step 1), its horizon (16)

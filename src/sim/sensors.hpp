@@ -26,7 +26,7 @@ enum class VelocitySource {
 struct SensorSettings {
   bool ideal = true;  // the controller sees the true state; everything below is ignored
   SensorChannel position;    // [m]
-  VelocitySource velocity = VelocitySource::position_difference;
+  VelocitySource velocity = VelocitySource::true_state;  // as /sensors/velocity/source
   double velocity_noise_std = 0.0;  // [m/s], true_state only (a difference carries the position noise)
   SensorChannel attitude;    // noise on roll, pitch and yaw [rad], before the conversion (A.7)
   SensorChannel body_rates;  // [rad/s]
