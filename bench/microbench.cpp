@@ -7,8 +7,13 @@
 //                                               forward-difference product dF/dU v (kmax + 1 F's)
 //   BM_GmresSolve/diagonal/dim<n>               the same solve with a diagonal operator: GMRES's
 //                                               own work (Arnoldi, Gram-Schmidt, Givens) alone
+//   BM_UpdateFischerBurmeister/<model>/case<c>/stage_block   the same with the Fischer-Burmeister bounds
 //   BM_ModelF, BM_ModelFxT, BM_ModelFuT /<model>/case1     f, (f_x)^T lambda, (f_u)^T lambda
+//   BM_ModelAdjoint/<model>/case1                          both adjoint products in one pass
 //   BM_HamiltonianX, BM_HamiltonianU /<model>/case1        Problem::hamiltonian_x / hamiltonian_u
+//   BM_PredictionStage/<model>/case1                       the forward sweep's work per grid point
+//   BM_OptimalityStageAndCostate/<model>/case1             the backward sweep's work per grid point
+//   BM_PreconditionerFactor, BM_PreconditionerApply /case<c>   M^-1 of stage_block: form, apply
 //
 // The problems are built as io::make_controller builds them from a scenario that gives only the
 // failure case: airframe of Table 4, weights and references of Tables 1-3 (paper_case_design),
@@ -19,7 +24,7 @@
 // model): initialize(0, x0), then kWarmUpUpdates = 200 updates at t_k = k dt along the same x0, so
 // the horizon has grown (T(0.2 s) = 0.095 s) and U, U_dot are the continuation's, not the Newton
 // start's. What is timed is update(t_w, x0) repeated at the frozen end point t_w = 0.2 s. An update
-// does a fixed amount of work (kmax + 3 evaluations of F, kmax GMRES iterations; the only early exit
+// does a fixed amount of work (kmax + 2 evaluations of F, kmax GMRES iterations; the only early exit
 // is a lucky breakdown, which the gmres_iters counter would show), so this is the steady-state cost.
 // Repeating the update at one (t, x) does not run away: it is the continuation (14) at a fixed
 // point, U settles where zeta F balances the predicted drift of F; the opt_error counter (||F|| at
@@ -51,6 +56,7 @@
 #include "solver/gmres.hpp"
 #include "solver/solver_settings.hpp"
 #include "solver/solver_status.hpp"
+#include "solver/stage_block_preconditioner.hpp"
 
 namespace {
 
@@ -103,9 +109,9 @@ CaseDesign make_case(int c) {
 const char* name_of(Preconditioner p) { return p == Preconditioner::stage_block ? "stage_block" : "none"; }
 
 /// A problem and solver for one model and case, warmed up at the fixed state described above.
-template <class Model>
+template <class Model, class Bounds = ocp::DummyInputBounds>
 struct Rig {
-  using Problem = ocp::Problem<Model>;
+  using Problem = ocp::Problem<Model, Bounds>;
   using Solver = solver::CgmresSolver<Problem>;
   using State = typename Model::State;
 
@@ -155,9 +161,9 @@ struct Rig {
   std::string error;
 };
 
-template <class Model>
+template <class Model, class Bounds = ocp::DummyInputBounds>
 void bm_update(benchmark::State& st, int c, Preconditioner pre) {
-  Rig<Model> rig(c, pre);
+  Rig<Model, Bounds> rig(c, pre);
   if (!rig.error.empty()) {
     st.SkipWithError(rig.error.c_str());
     return;
@@ -275,15 +281,28 @@ struct StageInputs {
     rig.problem.terminal_cost_x(x, p, lambda);
     lambda.array() += 0.1;
     out_stage.resize(2 * rig.problem.working_count());
+    out_full.resize(m);
+    rig.problem.stage_thrusts(stage, terms);
+    rig.problem.prediction_stage(x, p, 0.02, terms, out);  // the terms the backward stage reuses
   }
   Rig<Model> rig;
+  typename Rig<Model>::Problem::StageTerms terms;
   typename Model::State x, lambda, out;
-  Eigen::VectorXd stage, out_stage;
+  Eigen::VectorXd stage, out_stage, out_full;
   Thrusts u, out_u;
   ocp::StageReference p;
 };
 
-enum class StageFn { f, f_x_transpose, f_u_transpose, hamiltonian_x, hamiltonian_u };
+enum class StageFn {
+  f,
+  f_x_transpose,
+  f_u_transpose,
+  adjoint_products,
+  hamiltonian_x,
+  hamiltonian_u,
+  prediction_stage,
+  optimality_stage_and_costate
+};
 
 template <class Model, StageFn fn>
 void bm_stage(benchmark::State& st, int c) {
@@ -307,12 +326,24 @@ void bm_stage(benchmark::State& st, int c) {
     } else if constexpr (fn == StageFn::f_u_transpose) {
       s = model.f_u_transpose(in.x, in.u, in.lambda, in.out_u);
       benchmark::DoNotOptimize(in.out_u);
+    } else if constexpr (fn == StageFn::adjoint_products) {
+      s = model.adjoint_products(in.x, in.u, in.lambda, in.out, in.out_u);
+      benchmark::DoNotOptimize(in.out);
+      benchmark::DoNotOptimize(in.out_u);
     } else if constexpr (fn == StageFn::hamiltonian_x) {
       s = problem.hamiltonian_x(in.x, in.lambda, in.stage, in.p, in.out);
       benchmark::DoNotOptimize(in.out);
-    } else {
+    } else if constexpr (fn == StageFn::hamiltonian_u) {
       s = problem.hamiltonian_u(in.x, in.lambda, in.stage, in.p, in.out_stage);
       benchmark::DoNotOptimize(in.out_stage.data());
+    } else if constexpr (fn == StageFn::prediction_stage) {
+      s = problem.prediction_stage(in.x, in.p, 0.02, in.terms, in.out);
+      benchmark::DoNotOptimize(in.out);
+      benchmark::DoNotOptimize(in.terms);
+    } else {
+      s = problem.optimality_stage_and_costate(in.x, in.lambda, in.stage, in.terms, 0.02, in.out_full, in.out);
+      benchmark::DoNotOptimize(in.out_full.data());
+      benchmark::DoNotOptimize(in.out);
     }
     benchmark::DoNotOptimize(s);
     benchmark::ClobberMemory();
@@ -347,13 +378,54 @@ void register_model() {
   register_stage<Model, StageFn::f>("BM_ModelF/" + mn + "/case1");
   register_stage<Model, StageFn::f_x_transpose>("BM_ModelFxT/" + mn + "/case1");
   register_stage<Model, StageFn::f_u_transpose>("BM_ModelFuT/" + mn + "/case1");
+  register_stage<Model, StageFn::adjoint_products>("BM_ModelAdjoint/" + mn + "/case1");
   register_stage<Model, StageFn::hamiltonian_x>("BM_HamiltonianX/" + mn + "/case1");
   register_stage<Model, StageFn::hamiltonian_u>("BM_HamiltonianU/" + mn + "/case1");
+  register_stage<Model, StageFn::prediction_stage>("BM_PredictionStage/" + mn + "/case1");
+  register_stage<Model, StageFn::optimality_stage_and_costate>("BM_OptimalityStageAndCostate/" + mn + "/case1");
+  for (int c : {1, 4, 7}) {
+    benchmark::RegisterBenchmark(
+        ("BM_UpdateFischerBurmeister/" + mn + "/case" + std::to_string(c) + "/stage_block").c_str(),
+        [c](benchmark::State& st) {
+          bm_update<Model, ocp::FischerBurmeisterBounds>(st, c, Preconditioner::stage_block);
+        })
+        ->Unit(benchmark::kMicrosecond);
+  }
+}
+
+/// The stage-block preconditioner alone (solver/stage_block_preconditioner.hpp), at the warmed U.
+void bm_preconditioner(benchmark::State& st, int c, bool apply) {
+  Rig<model::QuaternionModel> rig(c, Preconditioner::stage_block);
+  if (!rig.error.empty()) {
+    st.SkipWithError(rig.error.c_str());
+    return;
+  }
+  const Eigen::VectorXd& U = rig.solver.decision();
+  solver::StageBlockPreconditioner M(rig.solver.settings().N, rig.problem.working_count());
+  M.factor(rig.problem, U);
+  Eigen::VectorXd v = rig.solver.decision_rate(), out(U.size());
+  for (auto _ : st) {
+    if (apply) {
+      M.apply_inverse(v, out);
+      benchmark::DoNotOptimize(out.data());
+    } else {
+      M.factor(rig.problem, U);
+    }
+    benchmark::ClobberMemory();
+  }
 }
 
 void register_all() {
   register_model<model::QuaternionModel>();
   register_model<model::EulerModel>();
+  for (int c : {1, 4, 7}) {
+    for (bool apply : {false, true}) {
+      benchmark::RegisterBenchmark(
+          ((apply ? "BM_PreconditionerApply/case" : "BM_PreconditionerFactor/case") + std::to_string(c)).c_str(),
+          [c, apply](benchmark::State& st) { bm_preconditioner(st, c, apply); })
+          ->Unit(benchmark::kMicrosecond);
+    }
+  }
   const solver::SolverSettings s;
   std::map<int, bool> seen;
   for (int c = 1; c <= 7; ++c) {

@@ -24,9 +24,13 @@ double cgmres_memory(const Scenario& s, double updates, double nw) {
   doubles += dim * (kmax + 1.0);          // the Krylov basis V of GMRES
   doubles += (kmax + 1.0) * kmax;         // its Hessenberg matrix H
   doubles += 4.0 * kmax + 1.0;            // Givens rotations, g, y
-  doubles += 9.0 * dim;                   // U, U_dot, U_trial, F, F_shifted, b, y, z, GMRES w
+  doubles += 9.0 * dim;                   // U, U_dot, U_trial, U_shifted, F, F_shifted, r0; GMRES w and r0
   doubles += 2.0 * 13.0 * (N + 1.0);      // predicted states and costates on the horizon
-  if (g.preconditioner == "stage_block") doubles += 2.0 * N * m * m;  // stage blocks and their LUs
+  doubles += (6.0 + 13.0 + 7.0) * N;      // per stage: thrusts, state-cost gradient, kinematics
+  if (g.preconditioner == "stage_block") {
+    doubles += dim * kmax;                // the preconditioned basis Z = M^-1 V of GMRES
+    doubles += 9.0 * N * nw;              // the inverse 3x3 rotor blocks of M
+  }
   doubles += updates;                     // update_us: one time per update, reserved up front
   return doubles * kDoubleBytes + 2.0 * (N + 1.0) * kStageReferenceBytes;
 }

@@ -90,16 +90,22 @@ std::unique_ptr<sim::Controller> make_cgmres(const Scenario& s, const CostSectio
   g.residual_limit = c.cgmres.residual_limit;
   g.preconditioner = c.cgmres.preconditioner == "stage_block" ? solver::Preconditioner::stage_block
                                                               : solver::Preconditioner::none;
-  ocp::BoundSettings bounds;
-  bounds.formulation = c.cgmres.bounds == "fischer_burmeister" ? ocp::BoundFormulation::fischer_burmeister
-                                                                : ocp::BoundFormulation::dummy;
-  bounds.fb_smoothing = c.cgmres.fb_smoothing;
   const long updates = std::lround(s.simulation.duration / c.dt) + 1;
-  try {
+  // The attitude model and the bound formulation are compile-time choices of the problem.
+  auto with_model = [&](auto bounds) -> std::unique_ptr<sim::Controller> {
+    using Bounds = decltype(bounds);
     if (c.cgmres.model == "euler") {
-      return std::make_unique<sim::CgmresController<model::EulerModel>>(airframe, rotors, w, r, g, updates, bounds);
+      return std::make_unique<sim::CgmresController<model::EulerModel, Bounds>>(airframe, rotors, w, r, g, updates,
+                                                                                bounds);
     }
-    return std::make_unique<sim::CgmresController<model::QuaternionModel>>(airframe, rotors, w, r, g, updates, bounds);
+    return std::make_unique<sim::CgmresController<model::QuaternionModel, Bounds>>(airframe, rotors, w, r, g,
+                                                                                   updates, bounds);
+  };
+  try {
+    if (c.cgmres.bounds == "fischer_burmeister") {
+      return with_model(ocp::FischerBurmeisterBounds(c.cgmres.fb_smoothing));
+    }
+    return with_model(ocp::DummyInputBounds{});
   } catch (const ParameterError& e) {
     throw InputError(s.source, path, std::string(e.field()) + ": " + e.what());
   }

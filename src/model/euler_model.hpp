@@ -8,6 +8,7 @@
 
 #include "model/airframe.hpp"
 #include "model/attitude.hpp"
+#include "model/rotational_dynamics.hpp"
 
 namespace hexmpc::model {
 
@@ -21,76 +22,100 @@ class EulerModel {
   static constexpr double kSingularCosPitch = 1e-6;
 
   explicit EulerModel(const Airframe& airframe)
-      : mass_(airframe.mass()),
-        gravity_(airframe.gravity()),
-        inertia_(airframe.inertia()),
-        inertia_inverse_(airframe.inertia_inverse()),
-        torque_per_thrust_(airframe.inertia_inverse() * airframe.thrust_to_torque()),
-        drag_(airframe.drag()) {}
+      : inverse_mass_(1.0 / airframe.mass()), gravity_(airframe.gravity()), rotation_(airframe) {}
 
-  static bool is_singular(const State& x) { return std::abs(std::cos(x[kAttitude + 1])) < kSingularCosPitch; }
+  /// The sines and cosines of the three angles: what f and the adjoint products both need at a
+  /// state. The sweeps of C/GMRES form them once per grid point in the forward sweep (12a) and
+  /// hand them to the backward one (ocp::Problem), since they are most of this model's cost.
+  struct Kinematics {
+    double cf, sf, ct, st, cp, sp;  // cos/sin of roll phi, pitch theta, yaw psi
+    bool singular;                  // |cos(pitch)| < kSingularCosPitch
+  };
+  static Kinematics kinematics(const State& x) {
+    Kinematics k;
+    k.cf = std::cos(x[kAttitude]), k.sf = std::sin(x[kAttitude]);
+    k.ct = std::cos(x[kAttitude + 1]), k.st = std::sin(x[kAttitude + 1]);
+    k.cp = std::cos(x[kAttitude + 2]), k.sp = std::sin(x[kAttitude + 2]);
+    k.singular = std::abs(k.ct) < kSingularCosPitch;
+    return k;
+  }
 
   // At a singular attitude each function fills its output with NaN and returns singular, so a
   // caller that ignores the status still cannot use a number that means nothing.
-  ModelStatus f(const State& x, const Thrusts& u, State& dx) const {
-    if (is_singular(x)) return fill_nan(dx);
+  ModelStatus f(const State& x, const Thrusts& u, State& dx) const { return f(x, u, kinematics(x), dx); }
+
+  /// f with the kinematics of x given.
+  EIGEN_ALWAYS_INLINE ModelStatus f(const State& x, const Thrusts& u, const Kinematics& k, State& dx) const {
+    if (k.singular) return fill_nan(dx);
     const Vec3 w = x.segment<3>(kRates);
-    const double cf = std::cos(x[kAttitude]), sf = std::sin(x[kAttitude]);
-    const double ct = std::cos(x[kAttitude + 1]), st = std::sin(x[kAttitude + 1]);
-    const double cp = std::cos(x[kAttitude + 2]), sp = std::sin(x[kAttitude + 2]);
-    const double a = u.sum() / mass_;
+    const double cf = k.cf, sf = k.sf, ct = k.ct, st = k.st, cp = k.cp, sp = k.sp;
+    const double a = u.sum() * inverse_mass_;
     dx.segment<3>(kPosition) = x.segment<3>(kVelocity);
     dx[kVelocity + 0] = a * (cf * st * cp + sf * sp);
     dx[kVelocity + 1] = a * (cf * st * sp - sf * cp);
     dx[kVelocity + 2] = a * cf * ct - gravity_;
-    dx.segment<3>(kRates) =
-        torque_per_thrust_ * u - inertia_inverse_ * (w.cross(inertia_ * w) + drag_ * w);
-    const double s = sf * w[1] + cf * w[2];  // W^-1 w, Eq. (B.14) inverted
+    dx.segment<3>(kRates) = rotation_.rate_derivative(w, u);  // Euler's equation (6)
+    const double s = sf * w[1] + cf * w[2];                   // W^-1 w, Eq. (B.14) inverted
     dx[kAttitude + 0] = w[0] + st / ct * s;
     dx[kAttitude + 1] = cf * w[1] - sf * w[2];
     dx[kAttitude + 2] = s / ct;
     return ModelStatus::ok;
   }
 
-  ModelStatus f_x_transpose(const State& x, const Thrusts& u, const State& lambda, State& out) const {
-    if (is_singular(x)) return fill_nan(out);
+  /// fx = (df/dx)^T lambda and fu = (df/du)^T lambda in one pass.
+  ModelStatus adjoint_products(const State& x, const Thrusts& u, const State& lambda, State& fx,
+                               Thrusts& fu) const {
+    return adjoint_products(x, u, kinematics(x), lambda, fx, fu);
+  }
+
+  /// The same with the kinematics of x given.
+  EIGEN_ALWAYS_INLINE ModelStatus adjoint_products(const State& x, const Thrusts& u, const Kinematics& k,
+                                                   const State& lambda, State& fx, Thrusts& fu) const {
+    if (k.singular) {
+      fill_nan(fu);
+      return fill_nan(fx);
+    }
     const Vec3 w = x.segment<3>(kRates);
-    const double cf = std::cos(x[kAttitude]), sf = std::sin(x[kAttitude]);
-    const double ct = std::cos(x[kAttitude + 1]), st = std::sin(x[kAttitude + 1]);
-    const double cp = std::cos(x[kAttitude + 2]), sp = std::sin(x[kAttitude + 2]);
-    const double a = u.sum() / mass_;
+    const double cf = k.cf, sf = k.sf, ct = k.ct, st = k.st, cp = k.cp, sp = k.sp;
+    const double a = u.sum() * inverse_mass_;
     const Vec3 l_v = lambda.segment<3>(kVelocity);
     const Vec3 l_w = lambda.segment<3>(kRates);
     const Vec3 l_e = lambda.segment<3>(kAttitude);
-    out.segment<3>(kPosition).setZero();
-    out.segment<3>(kVelocity) = lambda.segment<3>(kPosition);
-    Mat3 W_inv;
-    W_inv << 1, sf * st / ct, cf * st / ct, 0, cf, -sf, 0, sf / ct, cf / ct;
-    const Mat3 J_w = inertia_inverse_ * (skew(inertia_ * w) - skew(w) * inertia_ - drag_);
-    out.segment<3>(kRates) = J_w.transpose() * l_w + W_inv.transpose() * l_e;
+    // (df/du)^T lambda: every rotor lifts along R(eta) e3 (B.13).
+    const Vec3 b(cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct);
+    fu = rotation_.thrust_adjoint(l_w);
+    fu.array() += b.dot(l_v) * inverse_mass_;
+    fx.segment<3>(kPosition).setZero();
+    fx.segment<3>(kVelocity) = lambda.segment<3>(kPosition);
+    // (d w_dot/dw)^T l_w (6) plus (W^-1)^T l_e from the kinematics (B.14).
+    const double tt = st / ct, sec = 1.0 / ct;
+    Vec3 rates = rotation_.rate_adjoint(w, l_w);
+    rates[0] += l_e[0];
+    rates[1] += sf * tt * l_e[0] + cf * l_e[1] + sf * sec * l_e[2];
+    rates[2] += cf * tt * l_e[0] - sf * l_e[1] + cf * sec * l_e[2];
+    fx.segment<3>(kRates) = rates;
     // Columns d(R e3)/d(phi, theta, psi) and d(W^-1 w)/d(phi, theta).
     const Vec3 b_phi(-sf * st * cp + cf * sp, -sf * st * sp - cf * cp, -sf * ct);
     const Vec3 b_theta(cf * ct * cp, cf * ct * sp, -cf * st);
     const Vec3 b_psi(-cf * st * sp + sf * cp, cf * st * cp + sf * sp, 0.0);
     const double s = sf * w[1] + cf * w[2];
     const double c = cf * w[1] - sf * w[2];
-    const Vec3 e_phi(st / ct * c, -s, c / ct);
-    const Vec3 e_theta(s / (ct * ct), 0.0, s * st / (ct * ct));
-    out[kAttitude + 0] = a * b_phi.dot(l_v) + e_phi.dot(l_e);
-    out[kAttitude + 1] = a * b_theta.dot(l_v) + e_theta.dot(l_e);
-    out[kAttitude + 2] = a * b_psi.dot(l_v);
+    const Vec3 e_phi(tt * c, -s, c * sec);
+    const Vec3 e_theta(s * sec * sec, 0.0, s * tt * sec);
+    fx[kAttitude + 0] = a * b_phi.dot(l_v) + e_phi.dot(l_e);
+    fx[kAttitude + 1] = a * b_theta.dot(l_v) + e_theta.dot(l_e);
+    fx[kAttitude + 2] = a * b_psi.dot(l_v);
     return ModelStatus::ok;
   }
 
-  ModelStatus f_u_transpose(const State& x, const Thrusts& /*u*/, const State& lambda, Thrusts& out) const {
-    if (is_singular(x)) return fill_nan(out);
-    const double cf = std::cos(x[kAttitude]), sf = std::sin(x[kAttitude]);
-    const double ct = std::cos(x[kAttitude + 1]), st = std::sin(x[kAttitude + 1]);
-    const double cp = std::cos(x[kAttitude + 2]), sp = std::sin(x[kAttitude + 2]);
-    const Vec3 b(cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct);
-    out = torque_per_thrust_.transpose() * lambda.segment<3>(kRates);
-    out.array() += b.dot(lambda.segment<3>(kVelocity)) / mass_;
-    return ModelStatus::ok;
+  ModelStatus f_x_transpose(const State& x, const Thrusts& u, const State& lambda, State& out) const {
+    Thrusts fu;
+    return adjoint_products(x, u, lambda, out, fu);
+  }
+
+  ModelStatus f_u_transpose(const State& x, const Thrusts& u, const State& lambda, Thrusts& out) const {
+    State fx;
+    return adjoint_products(x, u, lambda, fx, out);
   }
 
  private:
@@ -99,10 +124,8 @@ class EulerModel {
     v.setConstant(std::numeric_limits<double>::quiet_NaN());
     return ModelStatus::singular;
   }
-  double mass_, gravity_;
-  Mat3 inertia_, inertia_inverse_;
-  ThrustToTorque torque_per_thrust_;
-  Mat3 drag_;
+  double inverse_mass_, gravity_;
+  RotationalDynamics rotation_;
 };
 
 }  // namespace hexmpc::model

@@ -39,9 +39,14 @@ class DecisionLayout {
 
   /// The full six-vector of a stage's block (thrusts, dummies or multipliers); stopped rotors 0.
   Thrusts expand(const ConstStageRef& stage, int block_offset) const {
-    Thrusts out = Thrusts::Zero();
-    for (int j = 0; j < working_count_; ++j) out[index_[j]] = stage[block_offset + j];
+    Thrusts out;
+    expand(stage, block_offset, out);
     return out;
+  }
+  /// The same into `out`, written in place (no temporary to copy on the hot path).
+  void expand(const ConstStageRef& stage, int block_offset, Thrusts& out) const {
+    out.setZero();
+    for (int j = 0; j < working_count_; ++j) out[index_[j]] = stage[block_offset + j];
   }
   Thrusts thrusts(const ConstStageRef& stage) const { return expand(stage, thrust_offset()); }
   Thrusts dummy_inputs(const ConstStageRef& stage) const { return expand(stage, dummy_offset()); }

@@ -1,13 +1,17 @@
 #pragma once
-// The optimal control problem (9) for one model: performance index (21), Hamiltonian (11) and
-// its derivatives, the thrust constraints (19), all analytic, on the working-rotor layout.
-// Fixed sizes or fixed capacity throughout: no heap allocation per evaluation.
-#include <algorithm>
-#include <cmath>
+// The optimal control problem (9) for one model and one bound formulation: performance index
+// (21), Hamiltonian (11) and its derivatives, the thrust constraints (19), all analytic, on the
+// working-rotor layout. Fixed sizes or fixed capacity throughout: no heap allocation per
+// evaluation. The hot path of C/GMRES uses two functions per grid point: prediction_stage() in
+// the forward sweep (12a) and optimality_stage_and_costate() in the backward sweep (12b, 12d, 12e).
+#include <array>
+#include <type_traits>
+#include <utility>
 
 #include "model/errors.hpp"
 #include "model/rotors.hpp"
 #include "model/types.hpp"
+#include "ocp/bound_formulations.hpp"
 #include "ocp/cost_weights.hpp"
 #include "ocp/decision_layout.hpp"
 #include "ocp/euler_state_cost.hpp"
@@ -19,44 +23,91 @@ namespace hexmpc::ocp {
 
 using model::ModelStatus;
 
-/// Problem<Model>: the model interface (nx, State, f, f_x_transpose, f_u_transpose) plus the cost
-/// policy StateCost<Model>. The derivatives of the constraint block assume, as (8) is, that f is
-/// affine in the thrusts (f_u independent of u); only the Newton start-up (17) uses that.
+namespace detail {
+
+template <class Model, class = void>
+struct has_adjoint_products : std::false_type {};
 template <class Model>
+struct has_adjoint_products<Model,
+                            std::void_t<decltype(std::declval<const Model&>().adjoint_products(
+                                std::declval<const typename Model::State&>(), std::declval<const Thrusts&>(),
+                                std::declval<const typename Model::State&>(),
+                                std::declval<typename Model::State&>(), std::declval<Thrusts&>()))>>
+    : std::true_type {};
+
+/// (f_x)^T lambda and (f_u)^T lambda: fused when the model offers it, else two calls.
+template <class Model>
+ModelStatus adjoint_products(const Model& m, const typename Model::State& x, const Thrusts& u,
+                             const typename Model::State& lambda, typename Model::State& fx, Thrusts& fu) {
+  if constexpr (has_adjoint_products<Model>::value) {
+    return m.adjoint_products(x, u, lambda, fx, fu);
+  } else {
+    const ModelStatus a = m.f_x_transpose(x, u, lambda, fx);
+    const ModelStatus b = m.f_u_transpose(x, u, lambda, fu);
+    return a == ModelStatus::ok ? b : a;
+  }
+}
+
+/// A model's Kinematics (what f and its adjoint products share at a state), or none.
+struct NoKinematics {};
+template <class Model, class = void>
+struct kinematics_of {
+  using type = NoKinematics;
+};
+template <class Model>
+struct kinematics_of<Model, std::void_t<typename Model::Kinematics>> {
+  using type = typename Model::Kinematics;
+};
+
+}  // namespace detail
+
+/// Problem<Model, Bounds>: the model interface (nx, State, f, f_x_transpose, f_u_transpose;
+/// optionally the fused adjoint_products, and a Kinematics type with kinematics(x) and overloads
+/// of f and adjoint_products taking it, for terms both need at one state) plus the cost policy
+/// StateCost<Model> and a bound formulation of ocp/bound_formulations.hpp. The derivatives of the
+/// constraint block assume, as (8) is, that f is affine in the thrusts (f_u independent of u); the
+/// stage Jacobian uses that.
+template <class Model, class Bounds = DummyInputBounds>
 class Problem {
  public:
   using ModelType = Model;
+  using BoundsType = Bounds;
   static constexpr int nx = Model::nx;
   using State = typename Model::State;
   using Parameter = StageReference;
+  using Kinematics = typename detail::kinematics_of<Model>::type;
+  static constexpr bool kHasKinematics = !std::is_same_v<Kinematics, detail::NoKinematics>;
+
+  /// What the backward sweep reuses at a grid point from the forward one: the stage's thrusts on
+  /// six rotors, the gradient l_x of the state terms of L (21) and the model's kinematics, all at
+  /// x_i. They depend on x_i and u_i alone, so the forward sweep forms them, where it waits on
+  /// the chain x_i -> x_{i+1}, not the backward sweep, which waits on lambda_{i+1} -> lambda_i.
+  struct StageTerms {
+    Thrusts u;
+    State l_x;
+    Kinematics kinematics;
+  };
 
   /// Validates weights and references (ParameterError). Rotors stopped by `failure` leave U.
-  Problem(const Model& model, const ThrustBounds& bounds, const model::RotorFailure& failure,
-          const CostWeights& weights, const References& references, const BoundSettings& bound_settings = {})
+  Problem(const Model& model, const ThrustBounds& thrust_bounds, const model::RotorFailure& failure,
+          const CostWeights& weights, const References& references, const Bounds& bounds = Bounds())
       : model_(model),
+        thrust_bounds_(thrust_bounds),
         bounds_(bounds),
-        bound_settings_(bound_settings),
         layout_(failure),
         weights_((validate(weights), weights)),
         references_((validate(references), references)),
         stage_state_cost_(weights.state, references),
         terminal_state_cost_(weights.terminal(), references) {
-    if (fb() && !(std::isfinite(bound_settings.fb_smoothing) && bound_settings.fb_smoothing > 0.0)) {
-      throw ParameterError("/fb_smoothing", "fb_smoothing must be positive and finite");
-    }
-    for (int j = 0; j < layout_.working_count(); ++j) {
-      const int r = layout_.rotor_index(j);
-      r_[j] = weights.input[r];
-      r_dummy_[j] = weights.dummy[r];
-      u_ref_[j] = references.u_ref[r];
+    int j = 0;  // working rotors in the order of DecisionLayout
+    for (int r = 0; r < kRotorCount; ++r) {
+      if (failure.is_working(r + 1)) rotor_[j++] = {weights.input[r], weights.dummy[r], references.u_ref[r]};
     }
   }
 
   const Model& model() const { return model_; }
-  const ThrustBounds& thrust_bounds() const { return bounds_; }
-  const BoundSettings& bound_settings() const { return bound_settings_; }
-  /// True for the Fischer-Burmeister bound formulation (stage [u, nu_lo, nu_hi]).
-  bool fb() const { return bound_settings_.formulation == BoundFormulation::fischer_burmeister; }
+  const ThrustBounds& thrust_bounds() const { return thrust_bounds_; }
+  const Bounds& bounds() const { return bounds_; }
   const DecisionLayout& layout() const { return layout_; }
   const CostWeights& weights() const { return weights_; }
   const References& references() const { return references_; }
@@ -71,14 +122,38 @@ class Problem {
     return model_.f(x, layout_.thrusts(stage), dx);
   }
 
-  /// L of (21): state terms + sum r_i (u_i - u_ref_i)^2 - sum r'_i u'_i over working rotors.
+  /// The thrusts of `stage` on six rotors into terms.u, first of the sweeps' work at a grid point.
+  void stage_thrusts(const ConstStageRef& stage, StageTerms& terms) const {
+    layout_.expand(stage, layout_.thrust_offset(), terms.u);
+  }
+
+  /// The forward sweep's work at one grid point: x_next = x + f(x, u) dtau (12a) with u =
+  /// terms.u, and the rest of terms for the backward sweep.
+  EIGEN_ALWAYS_INLINE ModelStatus prediction_stage(const State& x, const Parameter& p, double dtau,
+                                                   StageTerms& terms, State& x_next) const {
+    stage_state_cost_.gradient(x, p, terms.l_x);
+    State dx;
+    ModelStatus s;
+    if constexpr (kHasKinematics) {
+      terms.kinematics = Model::kinematics(x);
+      s = model_.f(x, terms.u, terms.kinematics, dx);
+    } else {
+      s = model_.f(x, terms.u, dx);
+    }
+    x_next = x + dtau * dx;
+    return s;
+  }
+
+  /// L of (21): state terms + sum r_i (u_i - u_ref_i)^2 + the bound terms (-sum r'_i u'_i for
+  /// the dummy formulation) over working rotors.
   double stage_cost(const State& x, const ConstStageRef& stage, const Parameter& p) const {
     double cost = stage_state_cost_.value(x, p);
     const int nw = working_count();
     for (int j = 0; j < nw; ++j) {
-      const double e = stage[j] - u_ref_[j];
-      cost += r_[j] * e * e;
-      if (!fb()) cost -= r_dummy_[j] * stage[nw + j];  // the dummy penalty of (21)
+      const RotorStage s = rotor_stage(stage, j);
+      const double e = s.u - rotor_[j].u_ref;
+      cost += rotor_[j].r * e * e;
+      cost += Bounds::cost(rotor_[j], s);
     }
     return cost;
   }
@@ -91,145 +166,160 @@ class Problem {
     terminal_state_cost_.gradient(x, p, out);
   }
 
-  /// C of (19) for the working rotors: out has nw entries. (dummy formulation; with
-  /// fischer_burmeister, the bound functions u - u_max <= 0 multiplied by nu_hi in H.)
+  /// The bound functions multiplied in H by the stage's third block, nw entries: C of (19) for
+  /// the dummy formulation; u - u_max for fischer_burmeister.
   void constraints(const ConstStageRef& stage, StageRef out) const {
-    const int nw = working_count();
-    for (int j = 0; j < nw; ++j) {
-      out[j] = fb() ? stage[j] - bounds_.u_max() : bounds_.constraint(stage[j], stage[nw + j]);
+    for (int j = 0; j < working_count(); ++j) {
+      out[j] = Bounds::constraint(thrust_bounds_, rotor_stage(stage, j));
     }
   }
 
-  /// dC/d[u_w, u'_w] (19): nw x 2nw, diagonal in each block.
+  /// d(constraints)/d[u_w, a_w]: nw x 2nw, diagonal in each block.
   void constraints_u(const ConstStageRef& stage, StageMatrix& out) const {
     const int nw = working_count();
     out.setZero(nw, 2 * nw);
     for (int j = 0; j < nw; ++j) {
-      out(j, j) = bounds_.constraint_u(stage[j]);
-      out(j, nw + j) = bounds_.constraint_dummy(stage[nw + j]);
+      const RotorRows g = Bounds::constraint_gradient(thrust_bounds_, rotor_stage(stage, j));
+      out(j, j) = g.r0;
+      out(j, nw + j) = g.r1;
     }
   }
 
-  /// H_x^T of (11) (12b) = L_x + (f_x)^T lambda; C does not depend on x.
-  ModelStatus hamiltonian_x(const State& x, const State& lambda, const ConstStageRef& stage, const Parameter& p,
-                            State& out) const {
-    const ModelStatus s = model_.f_x_transpose(x, layout_.thrusts(stage), lambda, out);
-    State l_x;
-    stage_state_cost_.gradient(x, p, l_x);
-    out += l_x;
-    return s;
+  /// H_x^T of (11) (12b) = L_x + (f_x)^T lambda; the bounds do not depend on x.
+  ModelStatus hamiltonian_x(const State& x, const State& lambda, const ConstStageRef& stage,
+                            const Parameter& p, State& out) const {
+    Thrusts g;
+    return model_derivatives(x, lambda, stage, terms_at(x, stage, p), out, g);
   }
 
-  /// H_u^T of (11) (12d) with respect to [u_w, u'_w]: out has 2nw entries,
+  /// H_u^T of (11) (12d) with respect to [u_w, a_w]: out has 2nw entries. For the dummy bounds
   ///   dH/du_j  = 2 r_j (u_j - u_ref_j) + ((f_u)^T lambda)_j + 2 mu_j (u_j - c),
   ///   dH/du'_j = -r'_j + 2 mu_j u'_j.
-  ModelStatus hamiltonian_u(const State& x, const State& lambda, const ConstStageRef& stage, const Parameter& /*p*/,
-                            StageRef out) const {
-    Thrusts fu;
-    const ModelStatus s = model_.f_u_transpose(x, layout_.thrusts(stage), lambda, fu);
+  ModelStatus hamiltonian_u(const State& x, const State& lambda, const ConstStageRef& stage,
+                            const Parameter& p, StageRef out) const {
+    State hx;
+    Thrusts g;
+    const ModelStatus s = model_derivatives(x, lambda, stage, terms_at(x, stage, p), hx, g);
     const int nw = working_count();
-    if (fb()) {
-      // H = L + lambda^T f + nu_lo (u_min - u) + nu_hi (u - u_max): [dH/du, dH/dnu_lo].
-      for (int j = 0; j < nw; ++j) {
-        const double u = stage[j], nu_lo = stage[nw + j], nu_hi = stage[2 * nw + j];
-        out[j] = 2.0 * r_[j] * (u - u_ref_[j]) + fu[layout_.rotor_index(j)] - nu_lo + nu_hi;
-        out[nw + j] = bounds_.u_min() - u;
-      }
-      return s;
-    }
     for (int j = 0; j < nw; ++j) {
-      const double u = stage[j], ud = stage[nw + j], mu = stage[2 * nw + j];
-      out[j] = 2.0 * r_[j] * (u - u_ref_[j]) + fu[layout_.rotor_index(j)] + mu * bounds_.constraint_u(u);
-      out[nw + j] = -r_dummy_[j] + mu * bounds_.constraint_dummy(ud);
+      const RotorRows h = Bounds::hamiltonian_u(thrust_bounds_, rotor_[j], g[j], rotor_stage(stage, j));
+      out[j] = h.r0;
+      out[nw + j] = h.r1;
     }
     return s;
   }
 
-  /// One stage block of F (13): [H_u^T (2nw); C (nw)] at (x_i, lambda_{i+1}, u_i, mu_i).
+  /// One stage block of F (13) at (x_i, lambda_{i+1}, u_i, mu_i): for the dummy bounds
+  /// [H_u^T (2nw); C (nw)], for fischer_burmeister [dH/du; phi(nu_lo, .); phi(nu_hi, .)].
   ModelStatus optimality_stage(const State& x, const State& lambda_next, const ConstStageRef& stage,
                                const Parameter& p, StageRef out) const {
-    const int nw = working_count();
-    const ModelStatus s = hamiltonian_u(x, lambda_next, stage, p, out.head(2 * nw));
-    if (fb()) {  // [dH/du; phi(nu_lo, u - u_min); phi(nu_hi, u_max - u)]
-      const double eps = bound_settings_.fb_smoothing;
-      for (int j = 0; j < nw; ++j) {
-        const double u = stage[j];
-        out[nw + j] = FischerBurmeister::at(stage[nw + j], u - bounds_.u_min(), eps).value;
-        out[2 * nw + j] = FischerBurmeister::at(stage[2 * nw + j], bounds_.u_max() - u, eps).value;
-      }
-      return s;
-    }
-    constraints(stage, out.segment(2 * nw, nw));
+    State hx;
+    Thrusts g;
+    const ModelStatus s = model_derivatives(x, lambda_next, stage, terms_at(x, stage, p), hx, g);
+    write_residual(stage, g, out);
     return s;
   }
 
-  /// d(stage block of F)/d(stage) for fixed x and lambda_next (exact when f is affine in u).
-  /// Per rotor the 3x3 block [[2r+2mu, 0, 2(u-c)], [0, 2mu, 2u'], [2(u-c), 2u', 0]].
+  /// The backward sweep's work at one grid point, in one pass over the shared terms: the stage
+  /// block of F (13) into `F` (as optimality_stage) and the costate lambda = lambda_next + H_x^T
+  /// dtau (12b), given the terms prediction_stage() left at this grid point.
+  EIGEN_ALWAYS_INLINE ModelStatus optimality_stage_and_costate(const State& x, const State& lambda_next,
+                                                               const ConstStageRef& stage,
+                                                               const StageTerms& terms, double dtau,
+                                                               StageRef F, State& lambda) const {
+    Thrusts g;
+    State hx;
+    const ModelStatus s = model_derivatives(x, lambda_next, stage, terms, hx, g);
+    lambda = lambda_next + dtau * hx;
+    write_residual(stage, g, F);
+    return s;
+  }
+
+  /// d(stage block of F)/d(stage) of working rotor j for fixed x and lambda_next, in the
+  /// coordinates (u_j, a_j, b_j) (exact when f is affine in u). The stage block is nw such blocks.
+  Mat3 rotor_jacobian(const ConstStageRef& stage, int j) const {
+    return bounds_.jacobian(thrust_bounds_, rotor_[j], rotor_stage(stage, j));
+  }
+
+  /// The whole stage Jacobian, 3nw x 3nw, assembled from rotor_jacobian().
   void optimality_stage_jacobian(const ConstStageRef& stage, StageMatrix& out) const {
     const int nw = working_count();
     out.setZero(3 * nw, 3 * nw);
-    if (fb()) {  // per rotor [[2r, -1, 1], [phi_b, phi_a, 0], [-phi_b, 0, phi_a]]
-      const double eps = bound_settings_.fb_smoothing;
-      for (int j = 0; j < nw; ++j) {
-        const double u = stage[j];
-        const int iu = j, il = nw + j, ih = 2 * nw + j;
-        const FischerBurmeister lo = FischerBurmeister::at(stage[il], u - bounds_.u_min(), eps);
-        const FischerBurmeister hi = FischerBurmeister::at(stage[ih], bounds_.u_max() - u, eps);
-        out(iu, iu) = 2.0 * r_[j];
-        out(iu, il) = -1.0;
-        out(iu, ih) = 1.0;
-        out(il, iu) = lo.d_b;
-        out(il, il) = lo.d_a;
-        out(ih, iu) = -hi.d_b;
-        out(ih, ih) = hi.d_a;
-      }
-      return;
-    }
     for (int j = 0; j < nw; ++j) {
-      const double u = stage[j], ud = stage[nw + j], mu = stage[2 * nw + j];
-      const int iu = j, id = nw + j, im = 2 * nw + j;
-      out(iu, iu) = 2.0 * r_[j] + 2.0 * mu;
-      out(iu, im) = out(im, iu) = bounds_.constraint_u(u);
-      out(id, id) = 2.0 * mu;
-      out(id, im) = out(im, id) = bounds_.constraint_dummy(ud);
+      const Mat3 J = rotor_jacobian(stage, j);
+      for (int a = 0; a < 3; ++a) {
+        for (int b = 0; b < 3; ++b) out(a * nw + j, b * nw + j) = J(a, b);
+      }
     }
   }
 
-  /// Start of the Newton solve (17): u_ref moved into the inner 90% of the bounds, u' > 0 on the
-  /// circle (19), mu from dH/du' = 0.
+  /// Start of the Newton solve (17), rotor by rotor (Bounds::initial_guess).
   StageVector initial_stage_guess() const {
     const int nw = working_count();
     StageVector g(3 * nw);
-    const double c = bounds_.center(), rho = bounds_.radius();
-    if (fb()) {  // u_ref in the inner 90%, nu on the central path nu * slack = eps^2
-      const double e2 = bound_settings_.fb_smoothing * bound_settings_.fb_smoothing;
-      for (int j = 0; j < nw; ++j) {
-        g[j] = c + std::clamp(u_ref_[j] - c, -0.9 * rho, 0.9 * rho);
-        g[nw + j] = e2 / (g[j] - bounds_.u_min());
-        g[2 * nw + j] = e2 / (bounds_.u_max() - g[j]);
-      }
-      return g;
-    }
     for (int j = 0; j < nw; ++j) {
-      const double d = std::clamp(u_ref_[j] - c, -0.9 * rho, 0.9 * rho);
-      g[j] = c + d;
-      g[nw + j] = std::sqrt(rho * rho - d * d);
-      g[2 * nw + j] = r_dummy_[j] / (2.0 * g[nw + j]);
+      const RotorStage s = bounds_.initial_guess(thrust_bounds_, rotor_[j]);
+      g[j] = s.u;
+      g[nw + j] = s.a;
+      g[2 * nw + j] = s.b;
     }
     return g;
   }
 
  private:
+  /// The stage block of F (13) from the model's part g of H_u, rotor by rotor.
+  EIGEN_ALWAYS_INLINE void write_residual(const ConstStageRef& stage, const Thrusts& g, StageRef F) const {
+    const int nw = working_count();
+    for (int j = 0; j < nw; ++j) {
+      const RotorRows r = bounds_.residual(thrust_bounds_, rotor_[j], g[j], rotor_stage(stage, j));
+      F[j] = r.r0;
+      F[nw + j] = r.r1;
+      F[2 * nw + j] = r.r2;
+    }
+  }
+
+  /// StageTerms formed at (x, stage) on their own, for the per-stage functions outside the sweeps.
+  StageTerms terms_at(const State& x, const ConstStageRef& stage, const Parameter& p) const {
+    StageTerms terms;
+    stage_thrusts(stage, terms);
+    stage_state_cost_.gradient(x, p, terms.l_x);
+    if constexpr (kHasKinematics) terms.kinematics = Model::kinematics(x);
+    return terms;
+  }
+
+  RotorStage rotor_stage(const ConstStageRef& stage, int j) const {
+    const int nw = working_count();
+    return {stage[j], stage[nw + j], stage[2 * nw + j]};
+  }
+
+  /// What the model and the cost give at one grid point, without the bound terms:
+  /// hx = l_x + (f_x)^T lambda, and g_j = 2 r_j (u_j - u_ref_j) + ((f_u)^T lambda)_j per working rotor.
+  EIGEN_ALWAYS_INLINE ModelStatus model_derivatives(const State& x, const State& lambda,
+                                                    const ConstStageRef& stage, const StageTerms& terms,
+                                                    State& hx, Thrusts& g) const {
+    Thrusts fu;
+    ModelStatus s;
+    if constexpr (kHasKinematics) {
+      s = model_.adjoint_products(x, terms.u, terms.kinematics, lambda, hx, fu);
+    } else {
+      s = detail::adjoint_products(model_, x, terms.u, lambda, hx, fu);
+    }
+    hx += terms.l_x;
+    for (int j = 0; j < working_count(); ++j) {
+      g[j] = 2.0 * rotor_[j].r * (stage[j] - rotor_[j].u_ref) + fu[layout_.rotor_index(j)];
+    }
+    return s;
+  }
+
   Model model_;
-  ThrustBounds bounds_;
-  BoundSettings bound_settings_;
+  ThrustBounds thrust_bounds_;
+  Bounds bounds_;
   DecisionLayout layout_;
   CostWeights weights_;
   References references_;
   StateCost<Model> stage_state_cost_;
   StateCost<Model> terminal_state_cost_;
-  // Input weights and references gathered per working rotor.
-  Thrusts r_ = Thrusts::Zero(), r_dummy_ = Thrusts::Zero(), u_ref_ = Thrusts::Zero();
+  std::array<RotorWeights, kRotorCount> rotor_{};  // per working rotor j
 };
 
 }  // namespace hexmpc::ocp

@@ -25,7 +25,11 @@ class StateCost<model::QuaternionModel> {
 
   /// q_ref is normalised here.
   StateCost(const StateWeights& s, const References& refs)
-      : s_(s), error_map_(left_product_matrix(model::quaternion_conjugate(refs.q_ref.normalized()))) {}
+      : s_(s),
+        twice_s_(2.0 * s.head<9>()),
+        error_map_(left_product_matrix(model::quaternion_conjugate(refs.q_ref.normalized()))),
+        attitude_hessian_(2.0 * error_map_.transpose() * s.tail<4>().asDiagonal() * error_map_),
+        attitude_offset_(2.0 * error_map_.transpose() * s.tail<4>().cwiseProduct(Vec4(1.0, 0.0, 0.0, 0.0))) {}
 
   double value(const State& x, const StageReference& p) const {
     const Eigen::Matrix<double, 9, 1> e = x.head<9>() - p.x_ref;
@@ -33,11 +37,12 @@ class StateCost<model::QuaternionModel> {
     return (s_.head<9>().array() * e.array().square()).sum() + (s_.tail<4>().array() * qe.array().square()).sum();
   }
 
-  /// d/dx of value(): 2 s_i (x_i - x_ref_i), and through q_e = M q (linear) 2 M^T S_q (q_e - q_zero).
+  /// d/dx of value(): 2 s_i (x_i - x_ref_i), and through q_e = M q (linear)
+  /// 2 M^T S_q (M q - q_zero) = B q - b with B = 2 M^T S_q M and b = 2 M^T S_q q_zero, formed once.
   void gradient(const State& x, const StageReference& p, State& out) const {
-    out.head<9>() = 2.0 * s_.head<9>().cwiseProduct(x.head<9>() - p.x_ref);
-    const Vec4 qe = quaternion_error_residual(x);
-    out.tail<4>() = 2.0 * error_map_.transpose() * s_.tail<4>().cwiseProduct(qe);
+    out.head<9>() = twice_s_.cwiseProduct(x.head<9>() - p.x_ref);
+    out.tail<4>().noalias() = attitude_hessian_ * x.segment<4>(Model::kAttitude);
+    out.tail<4>() -= attitude_offset_;
   }
 
  private:
@@ -49,7 +54,10 @@ class StateCost<model::QuaternionModel> {
   }
 
   StateWeights s_;
-  Eigen::Matrix4d error_map_;  // M(q_ref*): q_e = M q
+  Eigen::Matrix<double, 9, 1> twice_s_;  // 2 s_1..2 s_9
+  Eigen::Matrix4d error_map_;            // M(q_ref*): q_e = M q
+  Eigen::Matrix4d attitude_hessian_;     // B
+  Vec4 attitude_offset_;                 // b
 };
 
 }  // namespace hexmpc::ocp

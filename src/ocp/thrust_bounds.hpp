@@ -1,26 +1,11 @@
 #pragma once
-// Thrust bounds (18) as equality constraints with dummy inputs (19).
+// Thrust bounds (18): the box, its form (19) with dummy inputs, and the smoothed Fischer-Burmeister
+// function. How they enter the optimality conditions: ocp/bound_formulations.hpp.
 #include <cmath>
 
 #include "model/airframe.hpp"
 
 namespace hexmpc::ocp {
-
-/// How the thrust bounds (18) enter the optimality conditions.
-///  - dummy: the paper's (19), C = (u - c)^2 + u'^2 - rho^2 = 0 with the linear penalty -r' u'.
-///    Stage [u, u', mu]. Every solution has a mirror (u', mu) -> (-u', -mu) on which H_uu < 0.
-///  - fischer_burmeister: multipliers nu_lo, nu_hi >= 0 of u_min - u <= 0 and u - u_max <= 0, with
-///    the complementarity written as the smoothed Fischer-Burmeister equations
-///      phi(nu_lo, u - u_min) = 0,  phi(nu_hi, u_max - u) = 0,
-///      phi(a, b) = a + b - sqrt(a^2 + b^2 + 2 eps^2),
-///    whose zero set is exactly {a > 0, b > 0, a b = eps^2}: no mirror branch, smooth everywhere
-///    (the interior-point central path with barrier weight eps^2). Stage [u, nu_lo, nu_hi].
-enum class BoundFormulation { dummy, fischer_burmeister };
-
-struct BoundSettings {
-  BoundFormulation formulation = BoundFormulation::dummy;
-  double fb_smoothing = 0.01;  // eps of phi [sqrt(N * cost unit)]; used by fischer_burmeister only
-};
 
 /// The smoothed Fischer-Burmeister function and its partial derivatives.
 struct FischerBurmeister {

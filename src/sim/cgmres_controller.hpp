@@ -46,15 +46,15 @@ class CgmresControllerBase : public Controller {
   double last_opt_error_ = 0.0, last_update_us_ = 0.0;
 };
 
-template <class Model>
+template <class Model, class Bounds = ocp::DummyInputBounds>
 class CgmresController final : public CgmresControllerBase {
  public:
-  using Problem = ocp::Problem<Model>;
+  using Problem = ocp::Problem<Model, Bounds>;
 
   CgmresController(const model::Airframe& airframe, const model::RotorFailure& failure,
                    const ocp::CostWeights& weights, const ocp::References& references,
                    const solver::SolverSettings& settings, long expected_updates,
-                   const ocp::BoundSettings& bounds = {})
+                   const Bounds& bounds = Bounds())
       : problem_(Model(airframe), ocp::ThrustBounds(airframe), failure, weights, references, bounds),
         solver_(problem_, settings) {
     report_.model = std::string(Model::name);

@@ -1,25 +1,27 @@
 #pragma once
-// The C/GMRES method (Ohtsuka, 2004; Sec. 3.2, Algorithm 1) for any ocp::Problem<Model>.
+// The C/GMRES method (Ohtsuka, 2004; Sec. 3.2, Algorithm 1) for any ocp::Problem<Model, Bounds>.
 //
 // U = [u_0, mu_0, ..., u_{N-1}, mu_{N-1}] in the working-rotor layout (ocp/decision_layout.hpp),
-// dim U = N * 3 nw. Each update solves (15) for U_dot by GMRES with the forward-difference
-// products of Ohtsuka's standard form, with h = fd_step, x_dot = f(x(t), u_0(t)) (8), and
-// x1 = x + h x_dot, t1 = t + h:
-//   b    = -zeta F(U, x, t) - [F(U, x1, t1) - F(U, x, t)] / h              (right side of 15)
-//   A v  =  [F(U + h v, x1, t1) - F(U, x1, t1)] / h                      (dF/dU v)
-// starting GMRES from the previous U_dot; then U(t + dt) = U(t) + U_dot dt. That is kmax + 3
-// evaluations of F per update, each one forward (12a) and one backward (12b, 12c) sweep.
-// All buffers are allocated in the constructor; update() does not allocate.
+// dim U = N * 3 nw. Each update solves (15) for U_dot by GMRES with forward differences, h =
+// fd_step, x_dot = f(x(t), u_0(t)) (8), x1 = x + h x_dot, t1 = t + h, from the previous U_dot as
+// GMRES's x0 and with U1 = U + h x0:
+//   r0   = -zeta F(U, x, t) - [F(U1, x1, t1) - F(U, x, t)] / h     (b - A x0 of 15 in one difference)
+//   A v  =  [F(U1 + h v, x1, t1) - F(U1, x1, t1)] / h              (dF/dU v)
+// then U(t + dt) = U(t) + U_dot dt. Ohtsuka's standard form differences A v about F(U, x1, t1),
+// which costs one more evaluation of F; the Jacobian at U1 differs from the one at U by O(h), the
+// order of the differences themselves. That is kmax + 2 evaluations of F per update, each one
+// forward (12a) and one backward (12b, 12c) sweep. With the stage_block preconditioner, kmax
+// applications of M^-1 besides. All buffers are allocated in the constructor; update() does not
+// allocate.
 #include <cmath>
 #include <vector>
-
-#include <Eigen/LU>
 
 #include "model/types.hpp"
 #include "ocp/decision_layout.hpp"
 #include "solver/gmres.hpp"
 #include "solver/solver_settings.hpp"
 #include "solver/solver_status.hpp"
+#include "solver/stage_block_preconditioner.hpp"
 #include "solver/zero_horizon_newton.hpp"
 
 namespace hexmpc::solver {
@@ -41,19 +43,18 @@ class CgmresSolver {
         U_(Eigen::VectorXd::Zero(dim_)),
         U_dot_(Eigen::VectorXd::Zero(dim_)),
         U_trial_(dim_),
+        U_shifted_(dim_),
         F_(dim_),
         F_shifted_(dim_),
-        b_(dim_),
-        xs_(nx, settings.N + 1),
-        lambdas_(nx, settings.N + 1),
+        residual_(dim_),
+        xs_(settings.N + 1),
+        lambdas_(settings.N + 1),
+        terms_(settings.N),
         parameters_(settings.N + 1),
         parameters_shifted_(settings.N + 1),
-        gmres_(dim_, settings.kmax),
-        y_(dim_),
-        z_(dim_),
-        blocks_(settings.preconditioner == Preconditioner::stage_block ? settings.N : 0, ocp::StageMatrix(m_, m_)),
-        lus_(settings.preconditioner == Preconditioner::stage_block ? settings.N : 0,
-             Eigen::PartialPivLU<ocp::StageMatrix>(m_)) {}
+        gmres_(dim_, settings.kmax, settings.preconditioner == Preconditioner::stage_block),
+        preconditioner_(settings.preconditioner == Preconditioner::stage_block ? settings.N : 0,
+                        problem.working_count()) {}
 
   /// Algorithm 1, step 1: Newton on (17) at T = 0, u_0(0) and mu_0(0) replicated over the
   /// horizon, U_dot = 0. T(t) of (16) counts from t0.
@@ -61,8 +62,9 @@ class CgmresSolver {
     InitialResult result;
     t0_ = t0;
     ocp::StageVector stage = problem_.initial_stage_guess();
-    const ZeroHorizonNewtonResult newton = solve_zero_horizon(
-        problem_, x0, problem_.parameter(t0), settings_.newton_tolerance, settings_.newton_max_iterations, stage);
+    const ZeroHorizonNewtonResult newton =
+        solve_zero_horizon(problem_, x0, problem_.parameter(t0), settings_.newton_tolerance,
+                           settings_.newton_max_iterations, stage);
     result.converged = newton.converged;
     result.iterations = newton.iterations;
     result.residual_norm = newton.residual_norm;
@@ -104,27 +106,29 @@ class CgmresSolver {
     const State x1 = x + h * x_dot;
     const double t1 = t + h;
     fill_parameters(t1, parameters_shifted_);
-    ModelStatus status = optimality_residual(t1, x1, U_, parameters_shifted_, F_shifted_);
-    b_ = -settings_.zeta * F_ - (F_shifted_ - F_) / h;  // right side of (15)
+    // The base point of the products: U1 = U + h U_dot with the previous U_dot, GMRES's x0.
+    U_shifted_ = U_ + h * U_dot_;
+    ModelStatus status = optimality_residual(t1, x1, U_shifted_, parameters_shifted_, F_shifted_);
+    const double inv_h = 1.0 / h;
+    // r0 = b - A x0 = -zeta F - [F(U1, x1, t1) - F(U, x, t)] / h, (15) with A x0 folded in.
+    residual_ = -settings_.zeta * F_ - (F_shifted_ - F_) * inv_h;
     auto product = [&](const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Ref<Eigen::VectorXd> out) {
-      U_trial_ = U_ + h * v;
+      U_trial_ = U_shifted_ + h * v;
       if (optimality_residual(t1, x1, U_trial_, parameters_shifted_, out) != ModelStatus::ok) {
         status = ModelStatus::singular;
       }
-      out = (out - F_shifted_) / h;
+      out = (out - F_shifted_) * inv_h;
     };
     if (settings_.preconditioner == Preconditioner::stage_block) {
-      factor_stage_blocks();
-      // Right preconditioning: y = M U_dot (warm start), solve (A M^-1) y = b, U_dot = M^-1 y.
-      for (int i = 0; i < settings_.N; ++i) y_.segment(i * m_, m_).noalias() = blocks_[i] * U_dot_.segment(i * m_, m_);
-      auto preconditioned = [&](const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Ref<Eigen::VectorXd> out) {
-        apply_inverse(v, z_);
-        product(z_, out);
+      // Right preconditioning: GMRES on (A M^-1) y = b from y0 = M U_dot, U_dot = M^-1 y.
+      preconditioner_.factor(problem_, U_);
+      auto apply_inverse = [&](const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Ref<Eigen::VectorXd> out) {
+        preconditioner_.apply_inverse(v, out);
       };
-      result.gmres = gmres_.solve(preconditioned, b_, y_);
-      apply_inverse(y_, U_dot_);
+      result.gmres =
+          gmres_.solve_right_preconditioned_from_residual(product, apply_inverse, residual_, U_dot_);
     } else {
-      result.gmres = gmres_.solve(product, b_, U_dot_);
+      result.gmres = gmres_.solve_from_residual(product, residual_, U_dot_);
     }
     if (status != ModelStatus::ok) {
       result.status = UpdateStatus::model_singular;
@@ -178,49 +182,29 @@ class CgmresSolver {
     for (int i = 0; i <= settings_.N; ++i) out[i] = problem_.parameter(t + i * dtau);
   }
 
-  /// (12a)-(12e) and (13): the predicted states and costates for U, and F into `F`.
+  /// (12a)-(12e) and (13): the predicted states and costates for U, and F into `F`. One
+  /// forward sweep (12a) of Problem::prediction_stage and one backward sweep of
+  /// Problem::optimality_stage_and_costate, which gives F_i (12d, 12e) and H_x^T (12b) together.
   ModelStatus optimality_residual(double t, const State& x, const Eigen::VectorXd& U,
-                                  const std::vector<typename Problem::Parameter>& p, Eigen::Ref<Eigen::VectorXd> F) {
+                                  const std::vector<typename Problem::Parameter>& p,
+                                  Eigen::Ref<Eigen::VectorXd> F) {
     const int N = settings_.N;
     const double dtau = horizon_length(t) / N;
     bool ok = true;
-    State xi = x, dx;
-    xs_.col(0) = xi;
+    // The thrusts of every stage on six rotors first: the sweeps then read them well after they
+    // were written.
+    for (int i = 0; i < N; ++i) problem_.stage_thrusts(U.segment(i * m_, m_), terms_[i]);
+    xs_[0] = x;
     for (int i = 0; i < N; ++i) {  // (12a)
-      ok &= problem_.dynamics(xi, U.segment(i * m_, m_), dx) == ModelStatus::ok;
-      xi += dtau * dx;
-      xs_.col(i + 1) = xi;
+      ok &= problem_.prediction_stage(xs_[i], p[i], dtau, terms_[i], xs_[i + 1]) == ModelStatus::ok;
     }
-    State lambda, hx;
-    problem_.terminal_cost_x(xi, p[N], lambda);  // (12c)
-    lambdas_.col(N) = lambda;
-    for (int i = N - 1; i >= 0; --i) {
-      xi = xs_.col(i);
-      const auto Ui = U.segment(i * m_, m_);
-      ok &= problem_.optimality_stage(xi, lambda, Ui, p[i], F.segment(i * m_, m_)) == ModelStatus::ok;  // (12d, e)
-      if (i == 0) break;  // lambda_0 is not needed
-      ok &= problem_.hamiltonian_x(xi, lambda, Ui, p[i], hx) == ModelStatus::ok;
-      lambda += dtau * hx;  // (12b): lambda_i = lambda_{i+1} + H_x^T dtau
-      lambdas_.col(i) = lambda;
+    problem_.terminal_cost_x(xs_[N], p[N], lambdas_[N]);  // (12c)
+    for (int i = N - 1; i >= 0; --i) {  // (12b), (12d), (12e); lambda_0 is not needed but costs nothing
+      ok &=
+          problem_.optimality_stage_and_costate(xs_[i], lambdas_[i + 1], U.segment(i * m_, m_), terms_[i],
+                                                dtau, F.segment(i * m_, m_), lambdas_[i]) == ModelStatus::ok;
     }
     return ok ? ModelStatus::ok : ModelStatus::singular;
-  }
-
-  /// The stage blocks dF_i/dU_i at the current U and their LU factors (stage_block).
-  void factor_stage_blocks() {
-    for (int i = 0; i < settings_.N; ++i) {
-      problem_.optimality_stage_jacobian(U_.segment(i * m_, m_), blocks_[i]);
-      lus_[i].compute(blocks_[i]);
-    }
-  }
-
-  /// out = M^-1 v, stage by stage.
-  void apply_inverse(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::VectorXd& out) {
-    for (int i = 0; i < settings_.N; ++i) {
-      stage_rhs_ = v.segment(i * m_, m_);
-      stage_sol_ = lus_[i].solve(stage_rhs_);
-      out.segment(i * m_, m_) = stage_sol_;
-    }
   }
 
   UpdateResult& non_finite(UpdateResult& r, NonFiniteSource where, int stage) const {
@@ -237,10 +221,10 @@ class CgmresSolver {
       if (!U_.segment(i * m_, m_).allFinite()) return non_finite(r, NonFiniteSource::decision, i);
     }
     for (int i = 0; i <= N; ++i) {
-      if (!xs_.col(i).allFinite()) return non_finite(r, NonFiniteSource::state_prediction, i);
+      if (!xs_[i].allFinite()) return non_finite(r, NonFiniteSource::state_prediction, i);
     }
     for (int i = N; i >= 1; --i) {
-      if (!lambdas_.col(i).allFinite()) return non_finite(r, NonFiniteSource::costate, i);
+      if (!lambdas_[i].allFinite()) return non_finite(r, NonFiniteSource::costate, i);
     }
     for (int i = N - 1; i >= 0; --i) {
       if (!F_.segment(i * m_, m_).allFinite()) return non_finite(r, NonFiniteSource::optimality_residual, i);
@@ -253,14 +237,13 @@ class CgmresSolver {
   int m_, dim_;
   double t0_ = 0.0;
   double opt_error_ = 0.0;
-  Eigen::VectorXd U_, U_dot_, U_trial_, F_, F_shifted_, b_;
-  Eigen::Matrix<double, nx, Eigen::Dynamic> xs_, lambdas_;  // x_i, lambda_i of (12a)-(12c)
+  Eigen::VectorXd U_, U_dot_, U_trial_, U_shifted_, F_, F_shifted_;
+  Eigen::VectorXd residual_;                         // r0 of GMRES
+  std::vector<State> xs_, lambdas_;                  // x_i, lambda_i of (12a)-(12c)
+  std::vector<typename Problem::StageTerms> terms_;  // from the forward sweep, for the backward one
   std::vector<typename Problem::Parameter> parameters_, parameters_shifted_;
   MatrixFreeGmres gmres_;
-  Eigen::VectorXd y_, z_;                            // preconditioned unknown, M^-1 v
-  std::vector<ocp::StageMatrix> blocks_;             // dF_i/dU_i (stage_block only)
-  std::vector<Eigen::PartialPivLU<ocp::StageMatrix>> lus_;
-  ocp::StageVector stage_rhs_, stage_sol_;
+  StageBlockPreconditioner preconditioner_;  // sized for N stages with stage_block, else empty
 };
 
 }  // namespace hexmpc::solver

@@ -3,21 +3,34 @@
 // C/GMRES uses it (Ohtsuka, 2004): modified Gram-Schmidt Arnoldi, Givens rotations. All storage is
 // allocated in the constructor; solve() does not allocate.
 #include <cmath>
+#include <type_traits>
 
 #include <Eigen/Dense>
 
 namespace hexmpc::solver {
 
 struct GmresResult {
-  int iterations = 0;                 // Krylov vectors used (< kmax only on breakdown)
-  double initial_residual_norm = 0;   // ||b - A x0||
-  double residual_norm = 0;           // ||b - A x|| as the Givens recurrence gives it
+  int iterations = 0;                // Krylov vectors used (< kmax only on breakdown)
+  double initial_residual_norm = 0;  // ||b - A x0||
+  double residual_norm = 0;          // ||b - A x|| as the Givens recurrence gives it
 };
 
 class MatrixFreeGmres {
  public:
-  MatrixFreeGmres(int n, int kmax)
-      : n_(n), kmax_(kmax), V_(n, kmax + 1), H_(kmax + 1, kmax), c_(kmax), s_(kmax), g_(kmax + 1), y_(kmax), w_(n) {}
+  /// right_preconditioned: also keeps the kmax preconditioned basis vectors M^-1 v_k, which
+  /// solve_right_preconditioned() needs.
+  MatrixFreeGmres(int n, int kmax, bool right_preconditioned = false)
+      : n_(n),
+        kmax_(kmax),
+        V_(n, kmax + 1),
+        Z_(right_preconditioned ? n : 0, right_preconditioned ? kmax : 0),
+        H_(kmax + 1, kmax),
+        c_(kmax),
+        s_(kmax),
+        g_(kmax + 1),
+        y_(kmax),
+        w_(n),
+        r0_(n) {}
 
   int dimension() const { return n_; }
   int kmax() const { return kmax_; }
@@ -26,18 +39,53 @@ class MatrixFreeGmres {
   /// product(v, out) must write out = A v; v and out are Eigen::Ref to length-n vectors.
   template <class Product>
   GmresResult solve(const Product& product, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+    product(x, r0_);
+    r0_ = b - r0_;
+    return iterate(product, NoPreconditioner{}, r0_, x);
+  }
+
+  /// The same from the residual r0 = b - A x0 of the initial guess, when the caller has it
+  /// without a product (C/GMRES does: cgmres_solver.hpp). r0 may be any length-n vector.
+  template <class Product>
+  GmresResult solve_from_residual(const Product& product, const Eigen::VectorXd& r0, Eigen::VectorXd& x) {
+    return iterate(product, NoPreconditioner{}, r0, x);
+  }
+
+  /// The same with right preconditioning: the Krylov space is built for A M^-1 and x = x0 +
+  /// M^-1 V y, kept as x0 + Z y with z_k = M^-1 v_k. These are the iterates of GMRES on
+  /// (A M^-1) y = b from y0 = M x0, without ever forming M x0. apply_inverse(v, out) must write
+  /// out = M^-1 v (out and v distinct); it is called once per iteration. Needs the constructor's
+  /// right_preconditioned.
+  template <class Product, class InversePreconditioner>
+  GmresResult solve_right_preconditioned_from_residual(const Product& product,
+                                                       const InversePreconditioner& apply_inverse,
+                                                       const Eigen::VectorXd& r0, Eigen::VectorXd& x) {
+    return iterate(product, apply_inverse, r0, x);
+  }
+
+ private:
+  struct NoPreconditioner {};
+
+  template <class Product, class InversePreconditioner>
+  GmresResult iterate(const Product& product, const InversePreconditioner& apply_inverse,
+                      const Eigen::VectorXd& r0, Eigen::VectorXd& x) {
+    constexpr bool preconditioned = !std::is_same_v<InversePreconditioner, NoPreconditioner>;
     GmresResult result;
-    product(x, w_);
-    w_ = b - w_;  // r0 = b - A x0
+    w_ = r0;
     const double beta = w_.norm();
     result.initial_residual_norm = result.residual_norm = beta;
     if (!(beta > 0.0)) return result;  // exact, or non-finite (left for the caller to detect)
-    V_.col(0) = w_ / beta;
+    V_.col(0) = w_ * (1.0 / beta);
     g_.setZero();
     g_[0] = beta;
     int k = 0;
     for (; k < kmax_; ++k) {
-      product(V_.col(k), w_);
+      if constexpr (preconditioned) {
+        apply_inverse(V_.col(k), Z_.col(k));
+        product(Z_.col(k), w_);
+      } else {
+        product(V_.col(k), w_);
+      }
       for (int j = 0; j <= k; ++j) {  // modified Gram-Schmidt
         H_(j, k) = V_.col(j).dot(w_);
         w_ -= H_(j, k) * V_.col(j);
@@ -55,21 +103,21 @@ class MatrixFreeGmres {
         ++k;
         break;
       }
-      V_.col(k + 1) = w_ / h;
+      V_.col(k + 1) = w_ * (1.0 / h);
     }
-    // Back substitution H y = g on the k x k upper triangle, then x += V y.
+    // Back substitution H y = g on the k x k upper triangle, then x += V y (or Z y).
     for (int i = k - 1; i >= 0; --i) {
       double sum = g_[i];
       for (int j = i + 1; j < k; ++j) sum -= H_(i, j) * y_[j];
       y_[i] = sum / H_(i, i);
     }
-    for (int j = 0; j < k; ++j) x += y_[j] * V_.col(j);
+    const Eigen::MatrixXd& basis = preconditioned ? Z_ : V_;
+    for (int j = 0; j < k; ++j) x += y_[j] * basis.col(j);
     result.iterations = k;
     result.residual_norm = std::abs(g_[k]);
     return result;
   }
 
- private:
   void apply_rotation(int j, double& a, double& b) const {
     const double t = c_[j] * a + s_[j] * b;
     b = -s_[j] * a + c_[j] * b;
@@ -77,8 +125,8 @@ class MatrixFreeGmres {
   }
 
   int n_, kmax_;
-  Eigen::MatrixXd V_, H_;
-  Eigen::VectorXd c_, s_, g_, y_, w_;
+  Eigen::MatrixXd V_, Z_, H_;  // Z_ = M^-1 V (right-preconditioned solves only)
+  Eigen::VectorXd c_, s_, g_, y_, w_, r0_;
 };
 
 }  // namespace hexmpc::solver

@@ -5,8 +5,9 @@ namespace hexmpc::solver {
 /// Right preconditioner of the GMRES solve of (15).
 ///  - none: Ohtsuka's unpreconditioned form.
 ///  - stage_block: M = blockdiag(dF_i/dU_i) over the horizon stages, each block the exact stage
-///    Jacobian for frozen x_i and lambda_{i+1} (Problem::optimality_stage_jacobian), LU-factored
-///    once per update. GMRES solves (A M^-1) y = b and U_dot = M^-1 y; the fixed point is the same.
+///    Jacobian for frozen x_i and lambda_{i+1}, which is nw independent 3x3 rotor blocks
+///    (Problem::rotor_jacobian), inverted once per update (stage_block_preconditioner.hpp). GMRES
+///    solves (A M^-1) y = b and U_dot = M^-1 y; the fixed point is the same.
 enum class Preconditioner { none, stage_block };
 
 struct SolverSettings {

@@ -93,7 +93,8 @@ TEST(ResourceLimits, MemoryGrowsWithTheHorizonAndKmax) {
   const double block = io::estimate_run(io::load_scenario(dir / "s.json", {"/controller/preconditioner=stage_block"}), false).memory_bytes;
   EXPECT_GE(wide - base, 8.0 * 6750 * 6);           // dim U 750 -> 7500: 6 basis vectors of 6750 more
   EXPECT_GE(deep - base, 8.0 * 750 * 45);           // 45 more basis vectors of dim U = 750
-  EXPECT_DOUBLE_EQ(block - base, 8.0 * 2 * 50 * 15 * 15);  // 50 stage blocks of 15 x 15 and their LUs
+  // The preconditioned basis Z = M^-1 V (dim U x kmax) and 50 x 5 inverse rotor blocks of 3 x 3.
+  EXPECT_DOUBLE_EQ(block - base, 8.0 * (750 * 5 + 50 * 5 * 9));
   EXPECT_EQ(io::estimate_run(io::load_scenario(source_path("configs/hover.json")), true).memory_bytes, 0.0);
 }
 

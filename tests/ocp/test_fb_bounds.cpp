@@ -1,4 +1,4 @@
-// The Fischer-Burmeister bound formulation (BoundFormulation::fischer_burmeister): its analytic
+// The Fischer-Burmeister bound formulation (FischerBurmeisterBounds): its analytic
 // H_u and stage Jacobian against central finite differences, and its start-up guess on phi = 0.
 #include <gtest/gtest.h>
 
@@ -7,6 +7,7 @@
 #include "model/quaternion_model.hpp"
 #include "ocp/problem.hpp"
 #include "support/finite_difference.hpp"
+#include "support/random_ocp.hpp"
 #include "support/stage_jacobian_check.hpp"
 
 namespace hexmpc::ocp {
@@ -19,7 +20,9 @@ using State = QuaternionModel::State;
 
 constexpr double kTolerance = 1e-6;
 
-Problem<QuaternionModel> fb_problem(std::mt19937& rng, const RotorFailure& failure, double eps) {
+using FbProblem = Problem<QuaternionModel, FischerBurmeisterBounds>;
+
+FbProblem fb_problem(std::mt19937& rng, const RotorFailure& failure, double eps) {
   std::uniform_real_distribution<double> w(0.0, 30.0), u(-2.0, 2.0);
   CostWeights c;
   for (int i = 0; i < 13; ++i) c.state[i] = w(rng);
@@ -27,35 +30,16 @@ Problem<QuaternionModel> fb_problem(std::mt19937& rng, const RotorFailure& failu
   for (int i = 0; i < 6; ++i) c.dummy[i] = w(rng) / 1000;
   References r;
   for (int i = 0; i < 6; ++i) r.u_ref[i] = 3.0 + u(rng);
-  BoundSettings b;
-  b.formulation = BoundFormulation::fischer_burmeister;
-  b.fb_smoothing = eps;
   const Airframe a;
-  return Problem<QuaternionModel>(QuaternionModel(a), ThrustBounds(a.u_min(), 12.0), failure, c, r, b);
+  return FbProblem(QuaternionModel(a), ThrustBounds(a.u_min(), 12.0), failure, c, r, FischerBurmeisterBounds(eps));
 }
 
-State random_state(std::mt19937& rng) {
-  std::uniform_real_distribution<double> u(-3.0, 3.0);
-  std::normal_distribution<double> n(0.0, 1.0);
-  State x;
-  for (int i = 0; i < 9; ++i) x[i] = u(rng);
-  x.segment<4>(9) = Vec4(n(rng), n(rng), n(rng), n(rng)).normalized();
-  return x;
-}
+State random_state(std::mt19937& rng) { return test::random_state<QuaternionModel>(rng); }
 
-Eigen::VectorXd random_stage(int nw, std::mt19937& rng) {
-  std::uniform_real_distribution<double> u(-1.0, 13.0), nu(-2.0, 5.0);
-  Eigen::VectorXd s(3 * nw);
-  for (int j = 0; j < nw; ++j) {
-    s[j] = u(rng);
-    s[nw + j] = nu(rng);
-    s[2 * nw + j] = nu(rng);
-  }
-  return s;
-}
+Eigen::VectorXd random_stage(int nw, std::mt19937& rng) { return test::random_fb_stage(nw, rng); }
 
 /// H = L + lambda^T f + nu_lo^T (u_min - u) + nu_hi^T (u - u_max).
-double hamiltonian(const Problem<QuaternionModel>& P, const State& x, const State& lambda, const Eigen::VectorXd& s,
+double hamiltonian(const FbProblem& P, const State& x, const State& lambda, const Eigen::VectorXd& s,
                    const StageReference& p) {
   State dx;
   P.dynamics(x, s, dx);

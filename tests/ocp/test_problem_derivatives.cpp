@@ -9,10 +9,17 @@
 #include "model/quaternion_model.hpp"
 #include "ocp/problem.hpp"
 #include "support/finite_difference.hpp"
+#include "support/random_ocp.hpp"
 #include "support/stage_jacobian_check.hpp"
 
 namespace hexmpc::ocp {
 namespace {
+
+using test::random_costate;
+using test::random_references;
+using test::random_stage;
+using test::random_state;
+using test::random_weights;
 
 using model::Airframe;
 using model::EulerModel;
@@ -21,72 +28,6 @@ using model::RotorFailure;
 
 constexpr double kTolerance = 1e-6;
 constexpr int kSamples = 200;
-
-CostWeights random_weights(std::mt19937& rng) {
-  std::uniform_real_distribution<double> w(0.0, 30.0);
-  CostWeights c;
-  for (int i = 0; i < 13; ++i) c.state[i] = w(rng);
-  StateWeights terminal;
-  for (int i = 0; i < 13; ++i) terminal[i] = w(rng);
-  c.terminal_state = terminal;
-  for (int i = 0; i < 6; ++i) c.input[i] = w(rng) / 10;
-  for (int i = 0; i < 6; ++i) c.dummy[i] = w(rng) / 1000;
-  return c;
-}
-
-References random_references(std::mt19937& rng) {
-  std::uniform_real_distribution<double> u(-2.0, 2.0);
-  std::normal_distribution<double> n(0.0, 1.0);
-  References r;
-  for (int i = 0; i < 9; ++i) r.x_ref[i] = u(rng);
-  r.q_ref = Vec4(n(rng), n(rng), n(rng), n(rng)).normalized();
-  for (int i = 0; i < 6; ++i) r.u_ref[i] = 3.0 + u(rng);
-  r.yaw_rate.enabled = true;
-  r.yaw_rate.w3bar = -11.2;
-  return r;
-}
-
-template <class Model>
-typename Model::State random_state(std::mt19937& rng);
-
-template <>
-QuaternionModel::State random_state<QuaternionModel>(std::mt19937& rng) {
-  std::uniform_real_distribution<double> u(-3.0, 3.0);
-  std::normal_distribution<double> n(0.0, 1.0);
-  QuaternionModel::State x;
-  for (int i = 0; i < 9; ++i) x[i] = u(rng);
-  x.segment<4>(9) = Vec4(n(rng), n(rng), n(rng), n(rng)).normalized();
-  return x;
-}
-
-template <>
-EulerModel::State random_state<EulerModel>(std::mt19937& rng) {
-  std::uniform_real_distribution<double> u(-3.0, 3.0), pitch(-1.4, 1.4);
-  EulerModel::State x;
-  for (int i = 0; i < 12; ++i) x[i] = u(rng);
-  x[10] = pitch(rng);
-  return x;
-}
-
-template <class Model>
-typename Model::State random_costate(std::mt19937& rng) {
-  std::uniform_real_distribution<double> u(-2.0, 2.0);
-  typename Model::State l;
-  for (int i = 0; i < Model::nx; ++i) l[i] = u(rng);
-  return l;
-}
-
-Eigen::VectorXd random_stage(const DecisionLayout& layout, const ThrustBounds& b, std::mt19937& rng) {
-  std::uniform_real_distribution<double> u(b.u_min(), b.u_max()), d(-3.0, 3.0), mu(-2.0, 2.0);
-  const int nw = layout.working_count();
-  Eigen::VectorXd s(3 * nw);
-  for (int j = 0; j < nw; ++j) {
-    s[j] = u(rng);
-    s[nw + j] = d(rng);
-    s[2 * nw + j] = mu(rng);
-  }
-  return s;
-}
 
 /// H of (11) with the full thrust vector (stopped rotors 0): L + lambda^T f + mu^T C.
 template <class Model>

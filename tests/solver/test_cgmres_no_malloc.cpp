@@ -101,11 +101,13 @@ TEST(CgmresNoMalloc, PositiveControlCatchesAllocations) {
 }
 
 /// Runs 20 updates along a closed loop with both allocation checks armed around update().
-void expect_updates_do_not_allocate(const ocp::BoundSettings& bounds, const solver::SolverSettings& s) {
+template <class Bounds = ocp::DummyInputBounds>
+void expect_updates_do_not_allocate(const Bounds& bounds, const solver::SolverSettings& s) {
   const model::Airframe a;
-  const ocp::Problem<NoMallocModel> problem(NoMallocModel{a}, ocp::ThrustBounds{a}, model::RotorFailure::paper_case(1),
-                                            test::paper_case1_weights(), test::paper_case1_references(a), bounds);
-  solver::CgmresSolver<ocp::Problem<NoMallocModel>> solver(problem, s);
+  const ocp::Problem<NoMallocModel, Bounds> problem(NoMallocModel{a}, ocp::ThrustBounds{a},
+                                                    model::RotorFailure::paper_case(1), test::paper_case1_weights(),
+                                                    test::paper_case1_references(a), bounds);
+  solver::CgmresSolver<ocp::Problem<NoMallocModel, Bounds>> solver(problem, s);
   NoMallocModel::State x = test::paper_initial_state();
   solver.initialize(0.0, x);
   const NoMallocModel plant(a);
@@ -128,22 +130,20 @@ void expect_updates_do_not_allocate(const ocp::BoundSettings& bounds, const solv
 }
 
 TEST(CgmresNoMalloc, UpdateDoesNotAllocate) {
-  expect_updates_do_not_allocate({}, solver::SolverSettings{});  // Table 5: N = 50, kmax = 5
+  expect_updates_do_not_allocate(ocp::DummyInputBounds{}, solver::SolverSettings{});  // Table 5: N = 50, kmax = 5
 }
 
 // The recommended configs' setting: the stage-block preconditioner with the paper's dummy bounds.
 TEST(CgmresNoMalloc, PreconditionedUpdateDoesNotAllocate) {
   solver::SolverSettings s;
   s.preconditioner = solver::Preconditioner::stage_block;
-  expect_updates_do_not_allocate({}, s);
+  expect_updates_do_not_allocate(ocp::DummyInputBounds{}, s);
 }
 
 TEST(CgmresNoMalloc, PreconditionedFischerBurmeisterUpdateDoesNotAllocate) {
-  ocp::BoundSettings b;
-  b.formulation = ocp::BoundFormulation::fischer_burmeister;
   solver::SolverSettings s;
   s.preconditioner = solver::Preconditioner::stage_block;
-  expect_updates_do_not_allocate(b, s);
+  expect_updates_do_not_allocate(ocp::FischerBurmeisterBounds{}, s);
 }
 
 }  // namespace
