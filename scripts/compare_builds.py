@@ -53,15 +53,21 @@ def run_microbench(binary, flt, min_time, path):
     return out
 
 
-def run_bench(binary, args, path):
+def run_bench(binary, args, path, notes):
     subprocess.run([binary, "bench", *args, "--repeat", "1", "--out", path], check=True, stdout=subprocess.DEVNULL)
     with open(os.path.join(path, "bench.json")) as f:
         data = json.load(f)
-    return {f'{r["scenario"]} {r["model"]}': r["median_us"] for r in data["results"]}
+    out = {}
+    for r in data["results"]:
+        name = f'{r["scenario"]} {r["model"]}'
+        out[name] = r["median_us"]
+        notes.setdefault(name, set()).add(f'{"|".join(r["statuses"])}, {r["updates_run"]} updates')
+    return out
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter,
+                                usage="%(prog)s {microbench,bench} BASELINE CANDIDATE [options] [-- BENCH_ARGS...]")
     p.add_argument("kind", choices=["microbench", "bench"], help="what to run")
     p.add_argument("baseline", help="the baseline binary")
     p.add_argument("candidate", help="the candidate binary")
@@ -69,8 +75,15 @@ def main():
     p.add_argument("--filter", default="", help="microbench: --benchmark_filter regex")
     p.add_argument("--min-time", type=float, default=0.2, help="microbench: --benchmark_min_time per benchmark [s]")
     p.add_argument("--out", required=True, help="output directory")
-    p.add_argument("bench_args", nargs="*", help="bench: arguments of hexmpc bench (after --)")
-    a = p.parse_args()
+    argv = sys.argv[1:]
+    bench_args = []
+    if "--" in argv:  # bench: everything after -- goes to hexmpc bench
+        i = argv.index("--")
+        argv, bench_args = argv[:i], argv[i + 1:]
+    a = p.parse_args(argv)
+    a.bench_args = bench_args
+    if a.kind == "bench" and not bench_args:
+        p.error("bench: give the arguments of hexmpc bench after --")
     if a.rounds < 1:
         p.error("--rounds must be at least 1")
     for b in (a.baseline, a.candidate):
@@ -78,6 +91,7 @@ def main():
             p.error(f"{b}: not an executable file")
     os.makedirs(os.path.join(a.out, "raw"), exist_ok=True)
     times = {"baseline": {}, "candidate": {}}
+    notes = {"baseline": {}, "candidate": {}}  # bench: status and updates run, per benchmark
     builds = [("baseline", a.baseline), ("candidate", a.candidate)]
     for r in range(a.rounds):
         for label, binary in builds if r % 2 == 0 else builds[::-1]:
@@ -85,7 +99,7 @@ def main():
             if a.kind == "microbench":
                 got = run_microbench(binary, a.filter, a.min_time, raw + ".json")
             else:
-                got = run_bench(binary, a.bench_args, raw)
+                got = run_bench(binary, a.bench_args, raw, notes[label])
             for name, t in got.items():
                 times[label].setdefault(name, []).append(t)
             print(f"round {r + 1}/{a.rounds} {label}: {len(got)} results", file=sys.stderr)
@@ -96,16 +110,23 @@ def main():
         mb = statistics.median(base) if base else float("nan")
         mc = statistics.median(cand) if cand else float("nan")
         rows.append({"benchmark": n, "baseline_us": mb, "candidate_us": mc, "ratio": mc / mb if base and cand else float("nan"),
-                     "rounds_baseline": len(base), "rounds_candidate": len(cand)})
+                     "rounds_baseline": len(base), "rounds_candidate": len(cand),
+                     "runs_baseline": "; ".join(sorted(notes["baseline"].get(n, []))),
+                     "runs_candidate": "; ".join(sorted(notes["candidate"].get(n, [])))})
     with open(os.path.join(a.out, "comparison.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]) if rows else ["benchmark"])
         w.writeheader()
         w.writerows(rows)
     lines = [f"{a.kind}: {a.rounds} interleaved rounds; baseline `{a.baseline}`, candidate `{a.candidate}`; "
              f"CPU {cpu_model()}; load average at the end {' '.join(f'{x:.2f}' for x in os.getloadavg())}.", "",
-             "| benchmark | baseline median [us] | candidate median [us] | candidate / baseline |", "|---|---|---|---|"]
+             "| benchmark | baseline median [us] | candidate median [us] | candidate / baseline |"
+             + (" baseline runs | candidate runs |" if a.kind == "bench" else ""),
+             "|---|---|---|---|" + ("---|---|" if a.kind == "bench" else "")]
     for r in rows:
-        lines.append(f'| {r["benchmark"]} | {r["baseline_us"]:.3f} | {r["candidate_us"]:.3f} | {r["ratio"]:.3f} |')
+        line = f'| {r["benchmark"]} | {r["baseline_us"]:.3f} | {r["candidate_us"]:.3f} | {r["ratio"]:.3f} |'
+        if a.kind == "bench":
+            line += f' {r["runs_baseline"]} | {r["runs_candidate"]} |'
+        lines.append(line)
     with open(os.path.join(a.out, "comparison.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))

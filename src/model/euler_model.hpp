@@ -7,12 +7,13 @@
 #include <string_view>
 
 #include "model/airframe.hpp"
+#include "model/adjoint_products.hpp"
 #include "model/attitude.hpp"
 #include "model/rotational_dynamics.hpp"
 
 namespace hexmpc::model {
 
-class EulerModel {
+class EulerModel : public SeparateAdjointProducts<EulerModel, 12> {
  public:
   static constexpr int nx = 12;
   static constexpr std::string_view name = "euler";
@@ -106,16 +107,6 @@ class EulerModel {
     fx[kAttitude + 1] = a * b_theta.dot(l_v) + e_theta.dot(l_e);
     fx[kAttitude + 2] = a * b_psi.dot(l_v);
     return ModelStatus::ok;
-  }
-
-  ModelStatus f_x_transpose(const State& x, const Thrusts& u, const State& lambda, State& out) const {
-    Thrusts fu;
-    return adjoint_products(x, u, lambda, out, fu);
-  }
-
-  ModelStatus f_u_transpose(const State& x, const Thrusts& u, const State& lambda, Thrusts& out) const {
-    State fx;
-    return adjoint_products(x, u, lambda, fx, out);
   }
 
  private:

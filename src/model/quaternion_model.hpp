@@ -5,12 +5,13 @@
 #include <string_view>
 
 #include "model/airframe.hpp"
+#include "model/adjoint_products.hpp"
 #include "model/attitude.hpp"
 #include "model/rotational_dynamics.hpp"
 
 namespace hexmpc::model {
 
-class QuaternionModel {
+class QuaternionModel : public SeparateAdjointProducts<QuaternionModel, 13> {
  public:
   static constexpr int nx = 13;
   static constexpr std::string_view name = "quaternion";
@@ -70,18 +71,6 @@ class QuaternionModel {
     fx[kAttitude + 2] = c * (q0 * lv0 + q3 * lv1 - q2 * lv2) - 0.5 * (w1 * lq0 - w2 * lq1 + w0 * lq3);
     fx[kAttitude + 3] = c * (q1 * lv0 + q2 * lv1 + q3 * lv2) - 0.5 * (w2 * lq0 + w1 * lq1 - w0 * lq2);
     return ModelStatus::ok;
-  }
-
-  /// out = (df/dx)^T lambda.
-  ModelStatus f_x_transpose(const State& x, const Thrusts& u, const State& lambda, State& out) const {
-    Thrusts fu;
-    return adjoint_products(x, u, lambda, out, fu);
-  }
-
-  /// out = (df/du)^T lambda.
-  ModelStatus f_u_transpose(const State& x, const Thrusts& u, const State& lambda, Thrusts& out) const {
-    State fx;
-    return adjoint_products(x, u, lambda, fx, out);
   }
 
  private:
