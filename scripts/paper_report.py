@@ -367,8 +367,10 @@ def ref_note(ref):
     q = [r for r in ref.get("results", []) if r.get("model") == "quaternion"]
     if not q:
         return ""
-    return ("; for comparison, the earlier committed `results/bench/bench.json` (same bench, lighter load) has "
-            "quaternion medians %s us and p99 %s us" % ("/".join("%.0f" % r["median_us"] for r in q),
+    cpu = ref.get("software", {}).get("cpu_model", "")
+    return ("; for comparison, the committed `results/bench/bench.json` (same bench, another run%s) has "
+            "quaternion medians %s us and p99 %s us" % (", " + cpu if cpu else "",
+                                                       "/".join("%.0f" % r["median_us"] for r in q),
                                                        "/".join("%.0f" % r["p99_us"] for r in q)))
 
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <sstream>
 
 #include <Eigen/LU>
 
@@ -72,7 +73,9 @@ TYPED_TEST(StageBlockPreconditionerTest, EqualsTheDenseLuSolveOfEveryStageBlock)
                             << J.norm() * J.inverse().norm();
     }
   }
-  ::testing::Test::RecordProperty("worst_relative_difference", std::to_string(worst));
+  std::ostringstream os;
+  os << std::scientific << worst;
+  ::testing::Test::RecordProperty("worst_relative_difference", os.str());
 }
 
 TEST(StageBlockPreconditioner, CofactorInverseInvertsAGeneralMatrix) {
