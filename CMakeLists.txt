@@ -126,6 +126,9 @@ if(HEXMPC_BUILD_TESTS)
     NO_PRETTY_VALUES PROPERTIES LABELS long TIMEOUT 900)
   add_test(NAME layering COMMAND bash ${CMAKE_SOURCE_DIR}/tests/layering.sh ${CMAKE_SOURCE_DIR}/src)
   set_tests_properties(layering PROPERTIES LABELS unit)
+  add_test(NAME cmake_march_option COMMAND bash ${CMAKE_SOURCE_DIR}/tests/cmake/test_march_option.sh
+    ${CMAKE_SOURCE_DIR} ${CMAKE_CXX_COMPILER})
+  set_tests_properties(cmake_march_option PROPERTIES LABELS unit TIMEOUT 120)
   # Figures and the paper report (scripts/): skipped (77) only without python3 + numpy + matplotlib.
   add_test(NAME plot_scripts COMMAND bash ${CMAKE_SOURCE_DIR}/tests/scripts/python_test.sh
     ${CMAKE_SOURCE_DIR}/tests/scripts/test_plot_scripts.py ${CMAKE_SOURCE_DIR} $<TARGET_FILE:hexmpc>)
