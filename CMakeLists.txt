@@ -61,12 +61,51 @@ if(HEXMPC_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# The core: every layer below app/. Each layer is a directory; tests/layering.sh checks that a
-# lower layer never includes a higher one.
-file(GLOB_RECURSE HEXMPC_CORE_SOURCES CONFIGURE_DEPENDS
-  src/model/*.cpp src/ocp/*.cpp src/solver/*.cpp src/equilibrium/*.cpp src/sim/*.cpp src/io/*.cpp
-  src/batch/*.cpp)
-add_library(hexmpc_core STATIC ${HEXMPC_CORE_SOURCES})
+# One static library per layer, bottom up (README "Layout"): hexmpc_model, hexmpc_ocp, ...,
+# hexmpc_app. Each links only the layer below it, and each compiles against an include tree of its
+# own, build/layer-include/<layer>, that holds links to its own and the lower layers' directories
+# of src/ and nothing above: an upward #include "io/..." from sim/ fails to compile. (A header no
+# lower-layer source includes escapes that check; tests/layering.sh greps every file as well.)
+set(HEXMPC_LAYERS model ocp solver equilibrium sim io batch app)
+set(HEXMPC_LAYERS_BELOW "")
+set(HEXMPC_PREVIOUS_LAYER "")
+foreach(layer IN LISTS HEXMPC_LAYERS)
+  list(APPEND HEXMPC_LAYERS_BELOW ${layer})
+  set(include_root ${CMAKE_BINARY_DIR}/layer-include/${layer})
+  file(MAKE_DIRECTORY ${include_root})
+  foreach(visible IN LISTS HEXMPC_LAYERS_BELOW)
+    if(NOT EXISTS ${include_root}/${visible})
+      file(CREATE_LINK ${CMAKE_SOURCE_DIR}/src/${visible} ${include_root}/${visible} SYMBOLIC)
+    endif()
+  endforeach()
+  file(GLOB layer_sources CONFIGURE_DEPENDS src/${layer}/*.cpp)
+  list(FILTER layer_sources EXCLUDE REGEX ".*/app/main\\.cpp$")
+  add_library(hexmpc_${layer} STATIC ${layer_sources})
+  target_include_directories(hexmpc_${layer} PUBLIC ${include_root})
+  if(HEXMPC_PREVIOUS_LAYER)
+    target_link_libraries(hexmpc_${layer} PUBLIC hexmpc_${HEXMPC_PREVIOUS_LAYER})
+  endif()
+  set(HEXMPC_PREVIOUS_LAYER ${layer})
+endforeach()
+# What each layer needs from outside. JSON_DIAGNOSTICS changes nlohmann-json's layout, so it is set
+# for every layer alike (on the lowest).
+target_compile_definitions(hexmpc_model PUBLIC JSON_DIAGNOSTICS=1)
+target_link_libraries(hexmpc_model PUBLIC Eigen3::Eigen)
+target_link_libraries(hexmpc_equilibrium PUBLIC NLopt::nlopt)
+target_link_libraries(hexmpc_sim PUBLIC ${HEXMPC_CVODE})
+target_link_libraries(hexmpc_io PUBLIC nlohmann_json::nlohmann_json)
+target_compile_definitions(hexmpc_io PUBLIC
+  HEXMPC_VERSION="${PROJECT_VERSION}"
+  HEXMPC_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+  HEXMPC_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+  HEXMPC_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${HEXMPC_BUILD_TYPE_UPPER}} ${HEXMPC_EXTRA_FLAGS}")
+target_link_libraries(hexmpc_batch PUBLIC Threads::Threads)
+target_link_libraries(hexmpc_app PUBLIC CLI11::CLI11)
+target_compile_definitions(hexmpc_app PRIVATE HEXMPC_SOURCE_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")  # run --plot
+# Everything below app/, for the microbenchmarks, the fuzz target and the tests that need no CLI.
+add_library(hexmpc_core INTERFACE)
+target_link_libraries(hexmpc_core INTERFACE hexmpc_batch)
+
 # GCC 12-14 at -O3 report false -Warray-bounds positives inside nlohmann-json's set_parents() when
 # JSON_DIAGNOSTICS is on (nlohmann/json issues 3808 and 4819; fixed in GCC 15). Silence exactly
 # that warning, only in the files that build JSON, and only for GCC before 15.
@@ -79,20 +118,6 @@ file(GLOB_RECURSE HEXMPC_JSON_SOURCES CONFIGURE_DEPENDS src/io/*.cpp src/batch/*
   tests/io/*.cpp tests/app/*.cpp tests/batch/*.cpp tests/integration/*.cpp
   tests/equilibrium/test_cmd_*.cpp)
 hexmpc_json_sources(${HEXMPC_JSON_SOURCES})
-target_include_directories(hexmpc_core PUBLIC src)
-target_compile_definitions(hexmpc_core PUBLIC JSON_DIAGNOSTICS=1
-  HEXMPC_VERSION="${PROJECT_VERSION}"
-  HEXMPC_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
-  HEXMPC_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
-  HEXMPC_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${HEXMPC_BUILD_TYPE_UPPER}} ${HEXMPC_EXTRA_FLAGS}")
-target_link_libraries(hexmpc_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ${HEXMPC_CVODE}
-  NLopt::nlopt Threads::Threads)
-
-file(GLOB HEXMPC_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
-list(FILTER HEXMPC_APP_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
-add_library(hexmpc_app STATIC ${HEXMPC_APP_SOURCES})
-target_link_libraries(hexmpc_app PUBLIC hexmpc_core CLI11::CLI11)
-target_compile_definitions(hexmpc_app PRIVATE HEXMPC_SOURCE_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")  # run --plot
 
 add_executable(hexmpc src/app/main.cpp)
 target_link_libraries(hexmpc PRIVATE hexmpc_app)
@@ -126,6 +151,21 @@ if(HEXMPC_BUILD_TESTS)
     NO_PRETTY_VALUES PROPERTIES LABELS long TIMEOUT 900)
   add_test(NAME layering COMMAND bash ${CMAKE_SOURCE_DIR}/tests/layering.sh ${CMAKE_SOURCE_DIR}/src)
   set_tests_properties(layering PROPERTIES LABELS unit)
+  # The same rule for every header, each preprocessed with only its layer's include tree.
+  set(HEXMPC_EXTERNAL_INCLUDES "")
+  foreach(dependency Eigen3::Eigen nlohmann_json::nlohmann_json NLopt::nlopt CLI11::CLI11 ${HEXMPC_CVODE})
+    if(TARGET ${dependency})
+      get_target_property(dirs ${dependency} INTERFACE_INCLUDE_DIRECTORIES)
+      if(dirs)
+        foreach(dir IN LISTS dirs)
+          string(APPEND HEXMPC_EXTERNAL_INCLUDES " -I${dir}")
+        endforeach()
+      endif()
+    endif()
+  endforeach()
+  add_test(NAME layer_headers COMMAND bash ${CMAKE_SOURCE_DIR}/tests/cmake/test_layer_headers.sh
+    ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/layer-include ${CMAKE_CXX_COMPILER} "${HEXMPC_EXTERNAL_INCLUDES}")
+  set_tests_properties(layer_headers PROPERTIES LABELS unit TIMEOUT 300)
   add_test(NAME cmake_march_option COMMAND bash ${CMAKE_SOURCE_DIR}/tests/cmake/test_march_option.sh
     ${CMAKE_SOURCE_DIR} ${CMAKE_CXX_COMPILER})
   set_tests_properties(cmake_march_option PROPERTIES LABELS unit TIMEOUT 120)
