@@ -136,6 +136,7 @@ void add_run_command(CLI::App& app, CommandContext& ctx) {
       }
       std::signal(SIGINT, old_int);
       std::signal(SIGTERM, old_term);
+      for (const auto& w : rep.warnings) ctx.err << "hexmpc run: warning: " << args->scenario << ": " << w << "\n";
       const int code = exit_code_for(rep.status);
       if (!args->quiet || code != kExitOk) {
         std::ostream& o = code == kExitOk ? ctx.out : ctx.err;
@@ -175,6 +176,7 @@ void add_validate_command(CLI::App& app, CommandContext& ctx) {
     ctx.action = [&ctx, file, sets, print]() -> int {
       try {
         const io::Scenario s = io::load_scenario(*file, *sets);
+        for (const auto& w : io::feasibility_warnings(s)) ctx.err << "hexmpc validate: warning: " << *file << ": " << w << "\n";
         if (*print) {
           ctx.out << s.resolved.dump(2) << "\n";
         } else {

@@ -57,6 +57,18 @@ ResolvedYawRate resolve(const Scenario& s, const YawRateReference& in, const mod
 
 ResolvedYawRate resolve_yaw_rate(const Scenario& s) { return resolve(s, s.cost.yaw_rate, s.failure.rotors); }
 
+std::vector<std::string> feasibility_warnings(const Scenario& s) {
+  std::vector<std::string> out;
+  if (s.failure.rotors.working_count() == kRotorCount) return out;  // a level hover always exists
+  const auto eq = equilibrium::solve_dynamic_equilibrium(model::Airframe(s.airframe), s.failure.rotors);
+  if (eq.status == equilibrium::Status::no_equilibrium_within_bounds) {
+    out.push_back("/failure/stopped_rotors: no hover within the thrust bounds for stopped rotors " +
+                  s.failure.rotors.describe() + " (Appendix B search: " + eq.message +
+                  "); the run can show how the vehicle falls, not a recovery");
+  }
+  return out;
+}
+
 namespace {
 
 /// One C/GMRES controller for `rotors` stopped, with the cost `k` and the scenario's solver settings.
@@ -216,6 +228,7 @@ RunReport run_scenario(const Scenario& s, const RunOptions& opt) {
   }
 
   const model::Airframe airframe(s.airframe);
+  rep.warnings = feasibility_warnings(s);
   const ResolvedYawRate yaw = resolve_yaw_rate(s);
   auto controller = make_controller(s, yaw);
   sim::Actuators actuators(s.failure.rotors, s.airframe.u_min, s.airframe.u_max, s.failure.stopped_thrust,
@@ -245,6 +258,7 @@ RunReport run_scenario(const Scenario& s, const RunOptions& opt) {
   json j;
   j["status"] = rep.status;
   j["message"] = r.outcome.message;
+  if (!rep.warnings.empty()) j["warnings"] = rep.warnings;
   j["ended_at"] = {{"t", r.outcome.t}, {"step", r.outcome.step}, {"samples_completed", r.samples}};
   j["final"] = {{"t", r.outcome.t},
                 {"position", vec(x.data(), 3)},

@@ -25,7 +25,14 @@ struct RunReport {
   nlohmann::json summary;
   std::filesystem::path trace_file, summary_file;
   std::vector<double> update_us;  // per-update solve times of a C/GMRES controller [us]
+  std::vector<std::string> warnings;  // feasibility_warnings(), also in the summary's "warnings"
 };
+
+/// What a scenario allows but probably did not mean, as documented warnings (configs/README.md,
+/// "Warnings"); empty for every shipped config. Today one: a stopped set with no hover, static
+/// or spinning, within the thrust bounds (the Appendix B search finds none, e.g. too little
+/// thrust for m g). Flying it is a legitimate experiment (how the vehicle falls), so it is no error.
+std::vector<std::string> feasibility_warnings(const Scenario& s);
 
 /// The yaw-rate reference (22) a run uses: the scenario's w3bar, or the Appendix B solution when
 /// it asks for "equilibrium" (then `equilibrium` describes that solution).

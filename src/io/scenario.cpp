@@ -82,6 +82,13 @@ FailureSection read_failure(ObjectReader r) {
       throw InputError(r.file(), r.child_path("stopped_rotors") + e.field(), e.what());
     }
   }
+  if (const int n = 6 - f.rotors.working_count(); n > kMaxStoppedRotors) {
+    r.fail("stopped_rotors", "expected at most " + std::to_string(kMaxStoppedRotors) +
+                                 " stopped rotors (the paper's failure cases stop 1 to 3, Sec. 2.2; the controllers "
+                                 "are built and tested for those), got " + std::to_string(n) + ": " +
+                                 f.rotors.describe() + ". `hexmpc equilibrium --stopped` tells whether any "
+                                 "hover exists for a larger set");
+  }
   f.stopped_thrust = r.choice("stopped_thrust", "zero", {"zero", "u_min"}) == "zero" ? sim::StoppedThrust::zero
                                                                                     : sim::StoppedThrust::u_min;
   f.time = r.non_negative("time", 0.0);
@@ -148,6 +155,28 @@ InitialStateSection read_initial_state(ObjectReader r) {
   s.x << p[0], p[1], p[2], v[0], v[1], v[2], w[0], w[1], w[2], q[0], q[1], q[2], q[3];
   r.finish();
   return s;
+}
+
+// Cross-field check of a C/GMRES cost: the dummy-input bounds (19) fix each working rotor's
+// multiplier by 2 mu u' = r' (dH/du' = 0), so r' = 0 gives mu u' = 0: mu = 0 while the bound is
+// inactive, and a singular stage block (u' = mu = 0) when it becomes active. The weights of the
+// stopped rotors are not used. The Fischer-Burmeister bounds need no weight (their 3x3 rotor block
+// has a positive determinant for any r >= 0).
+void require_bound_weights(const CostSection& k, const model::RotorFailure& rotors, const CgmresSection& g,
+                           const std::string& file, const std::string& cost_path) {
+  if (g.bounds != "dummy") return;
+  for (int i = 1; i <= kRotorCount; ++i) {
+    const double r_dummy = k.dummy_weights[static_cast<std::size_t>(i - 1)];
+    if (rotors.is_working(i) && !(r_dummy > 0.0)) {
+      throw InputError(file, cost_path + "/dummy_weights/" + std::to_string(i - 1),
+                       "expected r'_" + std::to_string(i) + " > 0: rotor " + std::to_string(i) +
+                           " works (stopped: " + rotors.describe() +
+                           ") and the dummy-input bounds (19) set its multiplier by 2 mu u' = r', so r' = 0 "
+                           "makes the update singular where the bound becomes active. Weights written for "
+                           "another stopped set? Give r' > 0 for every working rotor, drop /cost to take the "
+                           "defaults for this set, or use /controller/bounds = \"fischer_burmeister\"");
+    }
+  }
 }
 
 ControllerSection read_controller(ObjectReader r, const model::AirframeParameters& a, const FailureSection& f,
@@ -409,6 +438,9 @@ Scenario parse_scenario(const json& doc, const std::string& file, const std::fil
   s.initial_state = read_initial_state(top.object("initial_state"));
   s.controller = read_controller(top.object("controller"), s.airframe, s.failure, base_dir);
   s.cost = read_cost(top.object("cost"), s.airframe, s.failure);
+  if (s.controller.type == "cgmres") {
+    require_bound_weights(s.cost, s.failure.rotors, s.controller.cgmres, file, "/cost");
+  }
   s.recovery = default_recovery(s.failure.paper_case);
   s.simulation = read_simulation(top.object("simulation"), s.recovery, s.failure_response);
   s.simulation.dt = s.controller.dt;
@@ -425,6 +457,7 @@ Scenario parse_scenario(const json& doc, const std::string& file, const std::fil
     if (s.controller.type != "cgmres") nr.fail("cost", "a nominal controller needs /controller/type = \"cgmres\"");
     FailureSection six;  // the nominal controller assumes every rotor works
     s.nominal_cost = read_cost(nr.object("cost"), s.airframe, six);
+    require_bound_weights(*s.nominal_cost, six.rotors, s.controller.cgmres, file, "/nominal_controller/cost");
     if (s.nominal_cost->yaw_rate.from_equilibrium) {
       throw InputError(file, "/nominal_controller/cost/yaw_rate_reference/w3bar",
                        "a six-rotor vehicle hovers without spinning (Appendix B has no dynamic equilibrium to find); give a number");

@@ -17,6 +17,9 @@
 
 namespace hexmpc::io {
 
+/// The most rotors a scenario may stop: the paper's cases stop 1 to 3 (Sec. 2.2).
+inline constexpr int kMaxStoppedRotors = 3;
+
 struct FailureSection {
   int paper_case = 0;  // 1..7 when named by "case", else 0
   model::RotorFailure rotors;
