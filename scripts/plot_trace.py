@@ -80,8 +80,13 @@ def describe(summary, trace_path):
     ctl = sc.get("controller", {})
     air = sc.get("airframe", {})
     if ctl.get("type") == "cgmres":
+        alpha = fmt_num(ctl.get("alpha"))
+        sw = sc.get("controller_switch") or {}
+        if isinstance(sw.get("alpha"), (int, float)) and sw.get("alpha") != ctl.get("alpha"):
+            # The controller switched to grows its horizon (16) at controller_switch.alpha.
+            alpha = "%s (%s after the switch at t = %s s)" % (alpha, fmt_num(sw["alpha"]), fmt_num(sw.get("time")))
         parts = ["C/GMRES, %s model" % ctl.get("model", "?"),
-                 "N = %s, T_f = %s s, alpha = %s" % (ctl.get("N"), fmt_num(ctl.get("T_f")), fmt_num(ctl.get("alpha"))),
+                 "N = %s, T_f = %s s, alpha = %s" % (ctl.get("N"), fmt_num(ctl.get("T_f")), alpha),
                  "dt = %s ms" % fmt_num(1000.0 * ctl["dt"]) if "dt" in ctl else "dt = ?",
                  "zeta = %s, kmax = %s" % (fmt_num(ctl.get("zeta")), ctl.get("kmax")),
                  "preconditioner %s, bounds %s" % (ctl.get("preconditioner"), ctl.get("bounds"))]

@@ -168,14 +168,25 @@ void add_validate_command(CLI::App& app, CommandContext& ctx) {
   auto file = std::make_shared<std::string>();
   auto sets = std::make_shared<std::vector<std::string>>();
   auto print = std::make_shared<bool>(false);
+  auto no_trace = std::make_shared<bool>(false);
+  auto allow_large = std::make_shared<bool>(false);
   auto* sub = app.add_subcommand("validate", "Check a scenario file without running it (writes nothing)");
   sub->add_option("scenario", *file, "Scenario JSON file")->required();
   sub->add_option("--set", *sets, "Override a value by JSON pointer, as for run");
   sub->add_flag("--print", *print, "Print the resolved scenario (every default filled in) as JSON");
-  sub->callback([&ctx, file, sets, print] {
-    ctx.action = [&ctx, file, sets, print]() -> int {
+  sub->add_flag("--no-trace", *no_trace, "Check the limits as for run --no-trace (no trace.csv)");
+  sub->add_flag("--allow-large", *allow_large, "Check as for run --allow-large (README: Limits)");
+  sub->footer("Checks what run checks before it starts: the file, and the trace size and controller memory "
+              "against the limits (README: Limits). Exit codes: 0 valid, 2 bad input or beyond the limits.");
+  sub->callback([&ctx, file, sets, print, no_trace, allow_large] {
+    ctx.action = [&ctx, file, sets, print, no_trace, allow_large]() -> int {
       try {
         const io::Scenario s = io::load_scenario(*file, *sets);
+        if (const std::string refused = io::check_run(s, io::estimate_run(s, !*no_trace), {}, *allow_large);
+            !refused.empty()) {
+          ctx.err << "hexmpc validate: " << *file << ": refused: " << refused << "\n";
+          return kExitBadInput;
+        }
         for (const auto& w : io::feasibility_warnings(s)) ctx.err << "hexmpc validate: warning: " << *file << ": " << w << "\n";
         if (*print) {
           ctx.out << s.resolved.dump(2) << "\n";

@@ -185,6 +185,18 @@ Expansion expand(const SweepSpec& spec) {
           }
           run.id = hex16(fnv1a64(run.doc.dump()));
           run.seed = run_seed(spec.seed, run.id);
+          if (spec.sensor_seed == SensorSeed::per_run) {
+            if (run.scenario.simulation.sensors.ideal) {
+              throw InputError(spec.file, "/sensor_seed",
+                               "\"per_run\" sets /sensors/seed, but run " + std::to_string(run.index) + " (scenario " +
+                                   src.label + where + ") has ideal sensors (/sensors absent or null)");
+            }
+            // The seed comes from the id of the run as written; the run's id then names the
+            // seeded scenario, so a results.csv of the other setting is never resumed as this one.
+            run.doc["sensors"]["seed"] = per_run_sensor_seed(run.seed);
+            run.scenario = io::parse_scenario(run.doc, src.file, src.base_dir);
+            run.id = hex16(fnv1a64(run.doc.dump()));
+          }
           const auto [it, fresh] = seen.emplace(run.id, run.index);
           if (!fresh) {
             throw InputError(spec.file, "", "runs " + std::to_string(it->second) + " and " + std::to_string(run.index) +

@@ -35,4 +35,8 @@ inline std::uint64_t run_seed(std::uint64_t sweep_seed, const std::string& id) {
   return splitmix64(sweep_seed ^ splitmix64(fnv1a64(id)));
 }
 
+/// The /sensors/seed a run gets with "sensor_seed": "per_run": the top 53 bits of its seed, the
+/// range of integers JSON readers keep exactly (a scenario's seed is at most 2^53 - 1).
+inline std::uint64_t per_run_sensor_seed(std::uint64_t seed) { return seed >> 11; }
+
 }  // namespace hexmpc::batch

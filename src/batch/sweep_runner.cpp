@@ -28,6 +28,7 @@ void write_sweep_record(const SweepSpec& spec, const Expansion& e, const SweepOp
                       {"shard", {{"k", o.shard_k}, {"n", o.shard_n}}},
                       {"runs_in_shard", selected},
                       {"parameter_columns", e.parameter_columns}};
+  if (spec.sensor_seed == SensorSeed::per_run) j["sensor_seed"] = "per_run";
   io::AtomicFile f(o.out_dir / "sweep.json");
   f.stream() << j.dump(2) << '\n';
   f.commit();

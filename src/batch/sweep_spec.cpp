@@ -141,6 +141,8 @@ SweepSpec parse_sweep_spec(const json& doc, const std::string& file, const std::
   s.name = top.string("name", std::filesystem::path(file).stem().string());
   s.description = top.string("description", "");
   s.seed = static_cast<std::uint64_t>(top.integer("seed", 0, 0, 9007199254740991L));
+  s.sensor_seed = top.choice("sensor_seed", "scenario", {"scenario", "per_run"}) == "per_run" ? SensorSeed::per_run
+                                                                                              : SensorSeed::scenario;
 
   const json* base = top.get("base");
   const json* list = top.get("scenarios");

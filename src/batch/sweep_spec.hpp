@@ -43,6 +43,12 @@ struct RandomAxis {
   }
 };
 
+/// Where a run's sensor noise seed (/sensors/seed) comes from.
+///  - scenario: the scenario's own value (default 1), so every run draws the same noise;
+///  - per_run: the run's seed column (its top 53 bits, the range a scenario's seed takes). The
+///    seed derives from the id of the run as written; the id is then that of the seeded scenario.
+enum class SensorSeed { scenario, per_run };
+
 struct SweepSpec {
   std::string file;  // the sweep file, for messages
   std::string name, description;
@@ -54,6 +60,7 @@ struct SweepSpec {
   std::vector<GridAxis> grid;
   std::vector<RandomAxis> random;
   long count = 0;  // random samples (0 when there are no random axes)
+  SensorSeed sensor_seed = SensorSeed::scenario;
 };
 
 SweepSpec load_sweep_spec(const std::filesystem::path& file);

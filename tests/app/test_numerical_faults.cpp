@@ -159,5 +159,63 @@ INSTANTIATE_TEST_SUITE_P(Signals, KilledMidRun,
                          ::testing::Values(SignalCase{SIGINT, 130, "SIGINT"}, SignalCase{SIGTERM, 143, "SIGTERM"}),
                          [](const auto& info) { return std::string(info.param.name); });
 
+// A sweep killed mid-run (the real binary, --jobs 1): the first run (0.2 s) has its row, the
+// second (60 s of recommended case 1) is interrupted. Exit 130 or 143, the results file keeps
+// whole rows only (the interrupted run has none, so a resume runs it again) and the message says
+// how to resume.
+class KilledMidSweep : public ::testing::TestWithParam<SignalCase> {};
+
+TEST_P(KilledMidSweep, ExitsWithItsCodeAndKeepsWholeRows) {
+  const SignalCase& c = GetParam();
+  const auto dir = scratch_dir();
+  const auto out = dir / "out", spec = dir / "sweep.json";
+  write_file(spec, "{\"base\": \"" + source_path("configs/recommended/case1.json").string() +
+                       "\", \"grid\": [{\"pointer\": \"/simulation/duration\", \"values\": [0.2, 60, 61]}]}");
+  const std::string binary = HEXMPC_BINARY, spec_s = spec.string(), out_s = out.string();
+  const std::string log_out = (dir / "stdout").string(), log_err = (dir / "stderr").string();
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int o = ::open(log_out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int e = ::open(log_err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (o < 0 || e < 0) ::_exit(126);
+    ::dup2(o, 1);
+    ::dup2(e, 2);
+    ::execl(binary.c_str(), "hexmpc", "sweep", spec_s.c_str(), "--out", out_s.c_str(), "--jobs", "1",
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Wait for the first run's row: the second run is then under way.
+  const auto results = out / "results.csv";
+  bool first_done = false;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  while (!first_done && std::chrono::steady_clock::now() < deadline) {
+    std::error_code ec;
+    if (std::filesystem::exists(results, ec)) first_done = read_csv_cells(results).size() >= 2;
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid) FAIL() << "hexmpc sweep ended before the signal: " << read_file(log_err);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_TRUE(first_done) << "no row after 300 s";
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_EQ(::kill(pid, c.signal), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  EXPECT_EQ(WEXITSTATUS(status), c.exit_code) << read_file(log_err);
+  const std::string said = read_file(log_err) + read_file(log_out);
+  EXPECT_NE(said.find("interrupted: re-run the same command to resume"), std::string::npos) << said;
+  const auto rows = read_csv_cells(results);
+  ASSERT_EQ(rows.size(), 2u) << "the header and the first run's row only";
+  EXPECT_EQ(rows[1].size(), rows[0].size());
+  const auto status_col = std::find(rows[0].begin(), rows[0].end(), "status") - rows[0].begin();
+  // The finished 0.2 s run, judged: it ends inside the tumble, so not recovered (never "interrupted").
+  EXPECT_EQ(rows[1][static_cast<std::size_t>(status_col)], "not_recovered");
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, KilledMidSweep,
+                         ::testing::Values(SignalCase{SIGINT, 130, "SIGINT"}, SignalCase{SIGTERM, 143, "SIGTERM"}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
 }  // namespace
 }  // namespace hexmpc::test

@@ -161,5 +161,38 @@ TEST(BatchSpecValidation, ErrorsNameFileAndPath) {
   }
 }
 
+// "sensor_seed": "per_run" gives each run its own sensor noise: /sensors/seed is the top 53 bits of
+// the run's seed column (the same as without it), and the ids differ from those without it.
+TEST(BatchExpansion, PerRunSensorSeedReachesTheSensorsAndKeepsTheIds) {
+  const std::string base = R"("base": {"failure": {"case": 1}, "controller": {"type": "open_loop"},
+      "simulation": {"duration": 0.1}, "sensors": {"attitude": {"rate": 100, "noise_std": 0.01}, "seed": 5}},
+      "seed": 3, "grid": [{"pointer": "/simulation/duration", "values": [0.1, 0.2, 0.3]}])";
+  const auto same = expand_text("{" + base + "}");
+  const auto own = expand_text("{" + base + R"(, "sensor_seed": "per_run"})");
+  ASSERT_EQ(own.runs.size(), 3u);
+  for (std::size_t i = 0; i < own.runs.size(); ++i) EXPECT_NE(own.runs[i].id, same.runs[i].id);
+  std::set<std::uint64_t> seeds;
+  for (std::size_t i = 0; i < own.runs.size(); ++i) {
+    EXPECT_EQ(same.runs[i].scenario.simulation.sensors.seed, 5u);  // default: the scenario's own seed
+    EXPECT_EQ(own.runs[i].seed, same.runs[i].seed);
+    const std::uint64_t s = own.runs[i].scenario.simulation.sensors.seed;
+    EXPECT_EQ(s, own.runs[i].seed >> 11);
+    EXPECT_LT(s, 1ull << 53);
+    EXPECT_EQ(own.runs[i].scenario.resolved["sensors"]["seed"].get<std::uint64_t>(), s);  // echoed in the summary
+    seeds.insert(s);
+  }
+  EXPECT_EQ(seeds.size(), 3u);
+  // With ideal sensors there is nothing to seed: an error naming /sensor_seed.
+  try {
+    expand_text(R"({"base": {"controller": {"type": "open_loop"}, "simulation": {"duration": 0.1}},
+                    "grid": [{"pointer": "/simulation/duration", "values": [0.1]}], "sensor_seed": "per_run"})");
+    FAIL() << "per_run accepted for ideal sensors";
+  } catch (const io::InputError& e) {
+    EXPECT_EQ(e.path(), "/sensor_seed");
+    EXPECT_NE(std::string(e.what()).find("ideal sensors"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(expand_text("{" + base + R"(, "sensor_seed": "random"})"), io::InputError);
+}
+
 }  // namespace
 }  // namespace hexmpc::test

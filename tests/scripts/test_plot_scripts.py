@@ -137,6 +137,17 @@ def test_trace(tmp):
     tr = make_trace(os.path.join(tmp, "ev"), n=1200, case=1, stopped=(6,), events=ev)
     p = run("plot_trace.py", tr, "--formats", "png")
     check("plot_trace with failure events: exit 0", p.returncode == 0, p.stderr)
+    # The title gives the switched-to controller's alpha (controller_switch.alpha), not only /controller/alpha.
+    import plot_trace  # noqa: E402
+    with open(os.path.join(tmp, "ev", "summary.json")) as f:
+        summary = json.load(f)
+    summary["scenario"]["controller_switch"] = {"time": 0.8, "delay": 0.3, "alpha": 5}
+    _, lines, _ = plot_trace.describe(summary, tr)
+    title = " ".join(lines)
+    check("plot_trace title: the switch's alpha", "alpha = 0.5 (5 after the switch at t = 0.8 s)" in title, title)
+    summary["scenario"]["controller_switch"]["alpha"] = 0.5
+    _, lines, _ = plot_trace.describe(summary, tr)
+    check("plot_trace title: one alpha when the switch keeps it", "after the switch" not in " ".join(lines), " ".join(lines))
     # Errors: a missing file, a file that is not a trace.
     p = run("plot_trace.py", os.path.join(tmp, "none.csv"), expect=1)
     check("plot_trace missing file: non-zero exit", p.returncode != 0)
