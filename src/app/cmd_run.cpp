@@ -1,5 +1,4 @@
 // hexmpc run / hexmpc validate.
-#include <csignal>
 #include <cstdlib>
 #include <iomanip>
 #include <ostream>
@@ -7,6 +6,7 @@
 
 #include "app/commands.hpp"
 #include "app/exit_codes.hpp"
+#include "app/signal_guard.hpp"
 #include "io/errors.hpp"
 #include "io/resource_limits.hpp"
 #include "io/run_scenario.hpp"
@@ -15,13 +15,6 @@
 namespace hexmpc::app {
 
 namespace {
-
-std::atomic<bool> g_interrupted{false};
-std::atomic<int> g_signal{0};  // the signal that interrupted the run (SIGINT or SIGTERM)
-extern "C" void on_signal(int sig) {
-  g_signal.store(sig);
-  g_interrupted.store(true);
-}
 
 struct RunArgs {
   std::string scenario;
@@ -33,11 +26,14 @@ struct RunArgs {
   bool allow_large = false;
 };
 
-int exit_code_for(const std::string& status) {
-  if (status == "diverged" || status == "singular") return kExitNumerical;
-  if (status == "integrator_failed") return kExitIntegrator;
-  if (status == "interrupted") return g_signal.load() == SIGTERM ? kExitTerminated : kExitInterrupted;
-  return kExitOk;
+int exit_code_for(io::RunVerdict status, int signal) {
+  switch (status) {
+    case io::RunVerdict::diverged:
+    case io::RunVerdict::singular: return kExitNumerical;
+    case io::RunVerdict::integrator_failed: return kExitIntegrator;
+    case io::RunVerdict::interrupted: return exit_code_for_signal(signal);
+    default: return kExitOk;
+  }
 }
 
 std::string shell_quote(const std::string& s) {
@@ -115,43 +111,36 @@ void add_run_command(CLI::App& app, CommandContext& ctx) {
       io::RunOptions opt;
       opt.out_dir = args->out.empty() ? std::filesystem::path("out") / s.name : std::filesystem::path(args->out);
       opt.write_trace = !args->no_trace;
-      opt.interrupt = &g_interrupted;
-      g_interrupted.store(false);
-      g_signal.store(0);
-      auto old_int = std::signal(SIGINT, on_signal);
-      auto old_term = std::signal(SIGTERM, on_signal);
       io::RunReport rep;
+      int signal = 0;
       try {
+        const SignalGuard guard;
+        opt.interrupt = guard.interrupt();
         rep = io::run_scenario(s, opt);
+        signal = guard.received();
       } catch (const io::OutputError& e) {
-        std::signal(SIGINT, old_int);
-        std::signal(SIGTERM, old_term);
         ctx.err << "hexmpc run: " << e.what() << "\n";
         return kExitIo;
       } catch (const io::InputError& e) {
-        std::signal(SIGINT, old_int);
-        std::signal(SIGTERM, old_term);
         ctx.err << "hexmpc run: " << e.what() << "\n";
         return kExitBadInput;
       }
-      std::signal(SIGINT, old_int);
-      std::signal(SIGTERM, old_term);
       for (const auto& w : rep.warnings) ctx.err << "hexmpc run: warning: " << args->scenario << ": " << w << "\n";
-      const int code = exit_code_for(rep.status);
+      const int code = exit_code_for(rep.status, signal);
       if (!args->quiet || code != kExitOk) {
         std::ostream& o = code == kExitOk ? ctx.out : ctx.err;
-        o << s.name << ": " << rep.status << " at t = " << rep.record.outcome.t << " s, final position error "
+        o << s.name << ": " << io::to_string(rep.status) << " at t = " << rep.record.outcome.t << " s, final position error "
           << std::setprecision(4) << rep.record.metrics.final_position_error << " m";
         if (rep.summary.contains("timing") && rep.summary["timing"].contains("update_us")) {
           o << ", median update " << rep.summary["timing"]["update_us"]["median"].get<double>() << " us";
         }
         if (!rep.record.outcome.message.empty()) o << " (" << rep.record.outcome.message << ")";
-        if (rep.status == "interrupted") o << " [" << (g_signal.load() == SIGTERM ? "SIGTERM" : "SIGINT") << "]";
+        if (rep.status == io::RunVerdict::interrupted) o << " [" << signal_name(signal) << "]";
         o << "; wrote " << rep.summary_file.string();
         if (!rep.trace_file.empty()) o << " and " << rep.trace_file.string();
         o << "\n";
       }
-      if (args->plot && rep.status != "interrupted") {
+      if (args->plot && rep.status != io::RunVerdict::interrupted) {
         if (rep.trace_file.empty()) {
           ctx.err << "hexmpc run: warning: --plot: no trace was written; no figures\n";
         } else {
@@ -192,7 +181,7 @@ void add_validate_command(CLI::App& app, CommandContext& ctx) {
           ctx.out << s.resolved.dump(2) << "\n";
         } else {
           ctx.out << *file << ": ok (" << s.name << ", stopped rotors " << s.failure.rotors.describe()
-                  << ", controller " << s.controller.type << ", " << s.simulation.duration << " s)\n";
+                  << ", controller " << name_of(io::kControllerTypeNames, s.controller.type) << ", " << s.simulation.duration << " s)\n";
         }
         return kExitOk;
       } catch (const io::InputError& e) {

@@ -2,12 +2,12 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <csignal>
 #include <cstdlib>
 #include <ostream>
 
 #include "app/commands.hpp"
 #include "app/exit_codes.hpp"
+#include "app/signal_guard.hpp"
 #include "batch/expansion.hpp"
 #include "batch/sweep_runner.hpp"
 #include "batch/sweep_spec.hpp"
@@ -18,13 +18,6 @@
 namespace hexmpc::app {
 
 namespace {
-
-std::atomic<bool> g_sweep_interrupted{false};
-std::atomic<int> g_sweep_signal{0};  // SIGINT or SIGTERM: exit code 130 or 143
-extern "C" void on_sweep_signal(int sig) {
-  g_sweep_signal.store(sig);
-  g_sweep_interrupted.store(true);
-}
 
 struct SweepArgs {
   std::string spec, out, shard, traces = "none";
@@ -156,16 +149,14 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
           return kExitBadInput;
         }
       }
-      o.interrupt = &g_sweep_interrupted;
       if (isatty(STDERR_FILENO)) o.progress = &ctx.err;
-      g_sweep_interrupted.store(false);
-      g_sweep_signal.store(0);
-      auto old_int = std::signal(SIGINT, on_sweep_signal);
-      auto old_term = std::signal(SIGTERM, on_sweep_signal);
       batch::SweepReport rep;
-      int code = kExitOk;
+      int code = kExitOk, signal = 0;
       try {
+        const SignalGuard guard;
+        o.interrupt = guard.interrupt();
         rep = batch::run_sweep(spec, e, o);
+        signal = guard.received();
       } catch (const io::InputError& err) {
         ctx.err << "hexmpc sweep: " << err.what() << "\n";
         code = kExitBadInput;
@@ -173,10 +164,8 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
         ctx.err << "hexmpc sweep: " << err.what() << "\n";
         code = kExitIo;
       }
-      std::signal(SIGINT, old_int);
-      std::signal(SIGTERM, old_term);
       if (code != kExitOk) return code;
-      if (rep.interrupted) code = g_sweep_signal.load() == SIGTERM ? kExitTerminated : kExitInterrupted;
+      if (rep.interrupted) code = exit_code_for_signal(signal);
       if (!args->quiet || code != kExitOk) {
         std::ostream& os = code == kExitOk ? ctx.out : ctx.err;
         os << "sweep " << spec.name << ": " << rep.selected << " of " << rep.total << " runs in shard " << k << "/" << n

@@ -36,8 +36,6 @@ void write_sweep_record(const SweepSpec& spec, const Expansion& e, const SweepOp
 
 }  // namespace
 
-bool is_failure(const std::string& status) { return status != "completed" && status != "recovered"; }
-
 std::vector<const RunSpec*> select_runs(const Expansion& e, int k, int n, const std::vector<std::string>& only_ids) {
   std::unordered_set<std::string> wanted(only_ids.begin(), only_ids.end());
   if (!wanted.empty()) {
@@ -94,7 +92,8 @@ SweepReport run_sweep(const SweepSpec& spec, const Expansion& e, const SweepOpti
     const RunSpec& run = *todo[i];
     const fs::path final_dir = o.out_dir / "runs" / run.id;
     const fs::path work_dir = o.traces == TraceMode::failed ? o.out_dir / "runs" / ("." + run.id + ".partial") : final_dir;
-    std::string status, message;
+    io::RunVerdict status = io::RunVerdict::error;
+    std::string message;
     nlohmann::json summary;
     try {
       io::RunOptions ro;
@@ -105,19 +104,19 @@ SweepReport run_sweep(const SweepSpec& spec, const Expansion& e, const SweepOpti
       message = r.record.outcome.message;
       summary = std::move(r.summary);
     } catch (const io::InputError& err) {
-      status = "input_error", message = err.what();
+      status = io::RunVerdict::input_error, message = err.what();
     } catch (const io::OutputError& err) {
-      status = "output_error", message = err.what();
+      status = io::RunVerdict::output_error, message = err.what();
     } catch (const std::exception& err) {
-      status = "error", message = err.what();
+      status = io::RunVerdict::error, message = err.what();
     }
     std::error_code ec;
-    if (status == "interrupted") {  // not finished: no row, so a resume runs it again
+    if (status == io::RunVerdict::interrupted) {  // not finished: no row, so a resume runs it again
       if (o.traces == TraceMode::failed) fs::remove_all(work_dir, ec);
       return;
     }
     if (o.traces == TraceMode::failed) {
-      if (is_failure(status)) {
+      if (io::is_failure(status)) {
         fs::remove_all(final_dir, ec);
         fs::rename(work_dir, final_dir, ec);
       } else {
@@ -126,13 +125,15 @@ SweepReport run_sweep(const SweepSpec& spec, const Expansion& e, const SweepOpti
     }
     std::vector<std::string> cells{run.id, std::to_string(run.seed)};
     cells.insert(cells.end(), run.parameters.begin(), run.parameters.end());
-    const auto metrics = metric_cells(status, message, summary);
+    const auto metrics = metric_cells(std::string(io::to_string(status)), message, summary);
     cells.insert(cells.end(), metrics.begin(), metrics.end());
     writer.append(cells);
     std::lock_guard<std::mutex> lock(m);
     ++rep.ran;
-    if (is_failure(status)) ++rep.failed;
-    if (status == "input_error" || status == "output_error" || status == "error") ++rep.errors;
+    if (io::is_failure(status)) ++rep.failed;
+    if (status == io::RunVerdict::input_error || status == io::RunVerdict::output_error || status == io::RunVerdict::error) {
+      ++rep.errors;
+    }
     if (summary.contains(nlohmann::json::json_pointer("/timing/wall_s"))) rep.run_wall_s += summary["timing"]["wall_s"].get<double>();
     show_progress(false);
   });

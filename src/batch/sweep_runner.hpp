@@ -40,8 +40,6 @@ struct SweepReport {
   std::filesystem::path results_file;
 };
 
-/// "completed" and "recovered" are successes; everything else counts as failed.
-bool is_failure(const std::string& status);
 
 /// The runs of shard k of n, in expansion order, restricted to `only_ids` when given.
 /// Throws io::InputError for an id that is not in the sweep.

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/errors.hpp"
+#include "model/named_enum.hpp"
 
 namespace hexmpc::io {
 
@@ -48,6 +49,11 @@ class ObjectReader {
   bool boolean(const std::string& key, bool fallback);
   std::string string(const std::string& key, const std::string& fallback);
   std::string choice(const std::string& key, const std::string& fallback, const std::vector<std::string>& allowed);
+  /// choice() over a closed set's name table, returning its value: the one place a name is read.
+  template <class E, std::size_t N>
+  E named(const std::string& key, E fallback, const NameTable<E, N>& table) {
+    return *value_named(table, choice(key, std::string(name_of(table, fallback)), names_of(table)));
+  }
   std::vector<double> numbers(const std::string& key, std::size_t count, const std::vector<double>& fallback);
   template <std::size_t N>
   std::array<double, N> fixed(const std::string& key, const std::array<double, N>& fallback) {

@@ -16,7 +16,7 @@ constexpr double kCgmresTraceColumns = 8.0;
 constexpr double kStageReferenceBytes = 256.0;
 
 double cgmres_memory(const Scenario& s, double updates, double nw) {
-  const CgmresSection& g = s.controller.cgmres;
+  const solver::SolverSettings& g = s.controller.cgmres.solver;
   const double N = g.N, kmax = g.kmax;
   const double m = 3.0 * nw;   // stage dimension ([u, u', mu] or [u, nu_lo, nu_hi] of the working rotors)
   const double dim = N * m;    // dim U
@@ -27,7 +27,7 @@ double cgmres_memory(const Scenario& s, double updates, double nw) {
   doubles += 9.0 * dim;                   // U, U_dot, U_trial, U_shifted, F, F_shifted, r0; GMRES w and r0
   doubles += 2.0 * 13.0 * (N + 1.0);      // predicted states and costates on the horizon
   doubles += (6.0 + 13.0 + 7.0) * N;      // per stage: thrusts, state-cost gradient, kinematics
-  if (g.preconditioner == "stage_block") {
+  if (g.preconditioner == solver::Preconditioner::stage_block) {
     doubles += dim * kmax;                // the preconditioned basis Z = M^-1 V of GMRES
     doubles += 9.0 * N * nw;              // the inverse 3x3 rotor blocks of M
   }
@@ -41,7 +41,7 @@ ResourceEstimate estimate_run(const Scenario& s, bool write_trace) {
   ResourceEstimate e;
   // Samples k = 0 .. round(duration / dt), as the closed loop counts them.
   e.samples = std::floor(s.simulation.duration / s.controller.dt + 0.5) + 1.0;
-  const bool cgmres = s.controller.type == "cgmres";
+  const bool cgmres = s.controller.type == ControllerType::cgmres;
   e.trace_columns = kFixedTraceColumns + (cgmres ? kCgmresTraceColumns : 0.0);
   if (!s.simulation.sensors.ideal) e.trace_columns += 13.0;  // x_meas .. q3_meas
   if (s.controller_switch.enabled) e.trace_columns += 1.0;   // controller
@@ -88,7 +88,7 @@ std::string check_run(const Scenario& s, const ResourceEstimate& e, const Resour
            "; raise /output/trace_every, shorten /simulation/duration, use --no-trace, or pass --allow-large";
   }
   if (e.memory_bytes > static_cast<double>(limits.max_memory_bytes)) {
-    const auto& g = s.controller.cgmres;
+    const auto& g = s.controller.cgmres.solver;
     return "the controller would need about " + format_bytes(e.memory_bytes) + " of memory (N = " + std::to_string(g.N) +
            ", kmax = " + std::to_string(g.kmax) + ", " + samples + " updates), above the limit of " +
            format_bytes(static_cast<double>(limits.max_memory_bytes)) +

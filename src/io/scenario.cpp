@@ -164,7 +164,7 @@ InitialStateSection read_initial_state(ObjectReader r) {
 // has a positive determinant for any r >= 0).
 void require_bound_weights(const CostSection& k, const model::RotorFailure& rotors, const CgmresSection& g,
                            const std::string& file, const std::string& cost_path) {
-  if (g.bounds != "dummy") return;
+  if (g.bounds != ocp::BoundFormulation::dummy) return;
   for (int i = 1; i <= kRotorCount; ++i) {
     const double r_dummy = k.dummy_weights[static_cast<std::size_t>(i - 1)];
     if (rotors.is_working(i) && !(r_dummy > 0.0)) {
@@ -182,9 +182,9 @@ void require_bound_weights(const CostSection& k, const model::RotorFailure& roto
 ControllerSection read_controller(ObjectReader r, const model::AirframeParameters& a, const FailureSection& f,
                                   const std::filesystem::path& base_dir) {
   ControllerSection c;
-  c.type = r.choice("type", "open_loop", {"open_loop", "cgmres"});
+  c.type = r.named("type", c.type, kControllerTypeNames);
   c.dt = r.positive("dt", c.dt);
-  if (c.type == "open_loop") {
+  if (c.type == ControllerType::open_loop) {
     const bool has_t = r.has("thrusts"), has_s = r.has("schedule");
     if (has_t && has_s) r.fail("schedule", "give either \"thrusts\" or \"schedule\", not both");
     if (has_s) {
@@ -202,21 +202,23 @@ ControllerSection read_controller(ObjectReader r, const model::AirframeParameter
     }
   } else {
     CgmresSection& g = c.cgmres;
-    g.model = r.choice("model", g.model, {"quaternion", "euler"});
-    g.N = static_cast<int>(r.integer("N", g.N, 1, 100000));
-    g.T_f = r.positive("T_f", g.T_f);
-    g.alpha = r.positive("alpha", g.alpha);
-    g.zeta = r.positive("zeta", g.zeta);
-    g.kmax = static_cast<int>(r.integer("kmax", g.kmax, 1, 1000000));
-    const long dim = 3L * g.N * f.rotors.working_count();
-    if (g.kmax > dim) r.fail("kmax", "expected kmax <= dim U = " + std::to_string(dim) + ", got " + std::to_string(g.kmax));
-    g.fd_step = r.positive("fd_step", g.fd_step);
-    g.newton_tolerance = r.positive("newton_tolerance", g.newton_tolerance);
-    g.newton_max_iterations = static_cast<int>(r.integer("newton_max_iterations", g.newton_max_iterations, 1, 100000));
-    g.residual_limit = r.positive("residual_limit", g.residual_limit);
-    g.bounds = r.choice("bounds", g.bounds, {"dummy", "fischer_burmeister"});
-    g.fb_smoothing = r.positive("fb_smoothing", g.fb_smoothing);
-    g.preconditioner = r.choice("preconditioner", g.preconditioner, {"none", "stage_block"});
+    solver::SolverSettings& v = g.solver;  // defaults: Table 5 (solver/solver_settings.hpp)
+    g.model = r.named("model", g.model, sim::AttitudeModels::names);
+    v.N = static_cast<int>(r.integer("N", v.N, 1, 100000));
+    v.Tf = r.positive("T_f", v.Tf);
+    v.alpha = r.positive("alpha", v.alpha);
+    v.zeta = r.positive("zeta", v.zeta);
+    v.kmax = static_cast<int>(r.integer("kmax", v.kmax, 1, 1000000));
+    const long dim = 3L * v.N * f.rotors.working_count();
+    if (v.kmax > dim) r.fail("kmax", "expected kmax <= dim U = " + std::to_string(dim) + ", got " + std::to_string(v.kmax));
+    v.fd_step = r.positive("fd_step", v.fd_step);
+    v.newton_tolerance = r.positive("newton_tolerance", v.newton_tolerance);
+    v.newton_max_iterations = static_cast<int>(r.integer("newton_max_iterations", v.newton_max_iterations, 1, 100000));
+    v.residual_limit = r.positive("residual_limit", v.residual_limit);
+    g.bounds = r.named("bounds", g.bounds, sim::BoundPolicies::names);
+    g.bound_settings.fb_smoothing = r.positive("fb_smoothing", g.bound_settings.fb_smoothing);
+    v.preconditioner = r.named("preconditioner", v.preconditioner, solver::kPreconditionerNames);
+    v.dt = c.dt;
   }
   r.finish();
   return c;
@@ -368,8 +370,8 @@ json resolved_json(const Scenario& s) {
                         {"given_quaternion_norm", s.initial_state.given_quaternion_norm},
                         {"quaternion_normalised", s.initial_state.quaternion_normalised}};
   const auto& c = s.controller;
-  j["controller"] = {{"type", c.type}, {"dt", c.dt}};
-  if (c.type == "open_loop") {
+  j["controller"] = {{"type", name_of(kControllerTypeNames, c.type)}, {"dt", c.dt}};
+  if (c.type == ControllerType::open_loop) {
     if (c.open_loop.thrusts) j["controller"]["thrusts"] = std::vector<double>(c.open_loop.thrusts->data(), c.open_loop.thrusts->data() + 6);
     if (c.open_loop.schedule_file) {
       j["controller"]["schedule"] = *c.open_loop.schedule_file;
@@ -377,11 +379,13 @@ json resolved_json(const Scenario& s) {
     }
   } else {
     const auto& g = c.cgmres;
-    j["controller"].update({{"model", g.model}, {"N", g.N}, {"T_f", g.T_f}, {"alpha", g.alpha}, {"zeta", g.zeta},
-                            {"kmax", g.kmax}, {"fd_step", g.fd_step}, {"newton_tolerance", g.newton_tolerance},
-                            {"newton_max_iterations", g.newton_max_iterations}, {"residual_limit", g.residual_limit},
-                            {"bounds", g.bounds}, {"fb_smoothing", g.fb_smoothing},
-                            {"preconditioner", g.preconditioner}});
+    const auto& v = g.solver;
+    j["controller"].update({{"model", name_of(sim::AttitudeModels::names, g.model)}, {"N", v.N}, {"T_f", v.Tf},
+                            {"alpha", v.alpha}, {"zeta", v.zeta}, {"kmax", v.kmax}, {"fd_step", v.fd_step},
+                            {"newton_tolerance", v.newton_tolerance}, {"newton_max_iterations", v.newton_max_iterations},
+                            {"residual_limit", v.residual_limit}, {"bounds", name_of(sim::BoundPolicies::names, g.bounds)},
+                            {"fb_smoothing", g.bound_settings.fb_smoothing},
+                            {"preconditioner", name_of(solver::kPreconditionerNames, v.preconditioner)}});
   }
   j["cost"] = cost_json(s.cost);
   if (s.nominal_cost) j["nominal_controller"] = {{"cost", cost_json(*s.nominal_cost)}};
@@ -438,7 +442,7 @@ Scenario parse_scenario(const json& doc, const std::string& file, const std::fil
   s.initial_state = read_initial_state(top.object("initial_state"));
   s.controller = read_controller(top.object("controller"), s.airframe, s.failure, base_dir);
   s.cost = read_cost(top.object("cost"), s.airframe, s.failure);
-  if (s.controller.type == "cgmres") {
+  if (s.controller.type == ControllerType::cgmres) {
     require_bound_weights(s.cost, s.failure.rotors, s.controller.cgmres, file, "/cost");
   }
   s.recovery = default_recovery(s.failure.paper_case);
@@ -454,7 +458,7 @@ Scenario parse_scenario(const json& doc, const std::string& file, const std::fil
   // Sec. 5: a six-rotor controller flying first, and the switch to the failure's controller.
   if (const json* n = top.get("nominal_controller"); n && !n->is_null()) {
     ObjectReader nr(*n, file, "/nominal_controller");
-    if (s.controller.type != "cgmres") nr.fail("cost", "a nominal controller needs /controller/type = \"cgmres\"");
+    if (s.controller.type != ControllerType::cgmres) nr.fail("cost", "a nominal controller needs /controller/type = \"cgmres\"");
     FailureSection six;  // the nominal controller assumes every rotor works
     s.nominal_cost = read_cost(nr.object("cost"), s.airframe, six);
     require_bound_weights(*s.nominal_cost, six.rotors, s.controller.cgmres, file, "/nominal_controller/cost");
@@ -473,7 +477,7 @@ Scenario parse_scenario(const json& doc, const std::string& file, const std::fil
     if (d == t) wr.fail(d ? "time" : "delay", "give exactly one of \"delay\" (after the failure) or \"time\" [s]");
     ControllerSwitch& c = s.controller_switch;
     c.enabled = true;
-    c.alpha = wr.positive("alpha", s.controller.cgmres.alpha);
+    c.alpha = wr.positive("alpha", s.controller.cgmres.solver.alpha);
     c.by_delay = d;
     if (d) {
       c.delay = wr.non_negative("delay", 0.0);

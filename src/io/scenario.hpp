@@ -12,8 +12,12 @@
 
 #include "model/airframe.hpp"
 #include "model/rotors.hpp"
+#include "model/named_enum.hpp"
+#include "ocp/bound_formulations.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/open_loop.hpp"
+#include "sim/registry.hpp"
+#include "solver/solver_settings.hpp"
 
 namespace hexmpc::io {
 
@@ -39,25 +43,23 @@ struct OpenLoopSection {
   sim::ThrustSchedule schedule;
 };
 
+/// /controller/type.
+enum class ControllerType { open_loop, cgmres };
+inline constexpr NameTable<ControllerType, 2> kControllerTypeNames{
+    {{ControllerType::open_loop, "open_loop"}, {ControllerType::cgmres, "cgmres"}}};
+
+/// A C/GMRES controller's settings: the solver's own (defaults: solver::SolverSettings, Table 5),
+/// the attitude model and the bound formulation with its settings. Names: sim/registry.hpp.
 struct CgmresSection {
-  std::string model = "quaternion";  // "quaternion" | "euler"
-  int N = 50;                        // grids on the horizon (Table 5)
-  double T_f = 1.0;                  // final horizon length [s] (16)
-  double alpha = 0.5;                // horizon growth rate (16)
-  double zeta = 1000.0;              // stabilisation of the continuation (14)
-  int kmax = 5;                      // GMRES iterations
-  double fd_step = 1e-8;             // forward-difference step of the continuation products
-  double newton_tolerance = 1e-10;   // ||(17)|| at t = 0
-  int newton_max_iterations = 50;
-  double residual_limit = 1e3;       // ||F|| above this ends the run as diverged
-  std::string bounds = "dummy";      // "dummy" (the paper's (19)) | "fischer_burmeister"
-  double fb_smoothing = 0.01;        // eps of the smoothed Fischer-Burmeister bounds
-  std::string preconditioner = "none";  // "none" | "stage_block" (GMRES right preconditioner)
+  sim::AttitudeModel model = sim::AttitudeModel::quaternion;
+  solver::SolverSettings solver;  // N, T_f, alpha, zeta, kmax, fd_step, Newton start-up, residual_limit, preconditioner; dt = /controller/dt
+  ocp::BoundFormulation bounds = ocp::BoundFormulation::dummy;  // "dummy" (the paper's (19)) | "fischer_burmeister"
+  ocp::BoundSettings bound_settings;                              // fb_smoothing
 };
 
 struct ControllerSection {
-  std::string type = "open_loop";  // "open_loop" | "cgmres"
-  double dt = 1e-3;                // control sample period [s]
+  ControllerType type = ControllerType::open_loop;
+  double dt = 1e-3;  // control sample period [s]
   OpenLoopSection open_loop;
   CgmresSection cgmres;
 };

@@ -21,6 +21,18 @@ class EulerModel : public SeparateAdjointProducts<EulerModel, 12> {
   static constexpr int kPosition = 0, kVelocity = 3, kRates = 6, kAttitude = 9;
   /// |cos(pitch)| below this is reported as singular.
   static constexpr double kSingularCosPitch = 1e-6;
+  /// W(eta) of (B.14) loses rank at pitch +-90 degrees: a controller on this model names that
+  /// cause when it fails near there (sim/cgmres_controller.hpp).
+  static constexpr bool kSingularAtPitch90 = true;
+
+  /// The plant's state (Eq. 1) as this model's: the same position, velocity and body rates, and
+  /// the ZYX Euler angles of the quaternion (A.3).
+  static State from_plant_state(const PlantState& xq) {
+    State xe;
+    xe.head<9>() = xq.head<9>();
+    xe.segment<3>(kAttitude) = quaternion_to_euler(xq.segment<4>(9));
+    return xe;
+  }
 
   explicit EulerModel(const Airframe& airframe)
       : inverse_mass_(1.0 / airframe.mass()), gravity_(airframe.gravity()), rotation_(airframe) {}

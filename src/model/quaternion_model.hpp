@@ -19,6 +19,9 @@ class QuaternionModel : public SeparateAdjointProducts<QuaternionModel, 13> {
   // State layout (Eq. 1): position 0..2, velocity 3..5, body rates 6..8, quaternion 9..12.
   static constexpr int kPosition = 0, kVelocity = 3, kRates = 6, kAttitude = 9;
 
+  /// The plant's state is this model's state.
+  static const State& from_plant_state(const PlantState& x) { return x; }
+
   explicit QuaternionModel(const Airframe& airframe)
       : inverse_mass_(1.0 / airframe.mass()), gravity_(airframe.gravity()), rotation_(airframe) {}
 

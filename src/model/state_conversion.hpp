@@ -5,12 +5,7 @@
 
 namespace hexmpc::model {
 
-inline EulerModel::State to_euler_state(const QuaternionModel::State& xq) {
-  EulerModel::State xe;
-  xe.head<9>() = xq.head<9>();
-  xe.segment<3>(EulerModel::kAttitude) = quaternion_to_euler(xq.segment<4>(QuaternionModel::kAttitude));
-  return xe;
-}
+inline EulerModel::State to_euler_state(const QuaternionModel::State& xq) { return EulerModel::from_plant_state(xq); }
 
 inline QuaternionModel::State to_quaternion_state(const EulerModel::State& xe) {
   QuaternionModel::State xq;

@@ -11,6 +11,9 @@ using Vec4 = Eigen::Vector4d;
 using Mat3 = Eigen::Matrix3d;
 using Thrusts = Eigen::Matrix<double, kRotorCount, 1>;
 using ThrustToTorque = Eigen::Matrix<double, 3, kRotorCount>;
+/// The plant's state (Eq. 1): position, velocity, body rates, quaternion. The simulated vehicle
+/// always flies it; a controller's model converts it to its own (Model::from_plant_state).
+using PlantState = Eigen::Matrix<double, 13, 1>;
 
 }  // namespace hexmpc
 

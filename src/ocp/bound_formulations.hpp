@@ -25,8 +25,14 @@
 
 namespace hexmpc::ocp {
 
-/// The run-time name of a bound formulation (a scenario's controller.bounds).
+/// Which bound formulation a scenario's /controller/bounds names (the policies' `formulation`;
+/// the list of policies and their names: sim/registry.hpp).
 enum class BoundFormulation { dummy, fischer_burmeister };
+
+/// The settings any bound policy is built from (each policy uses what it needs).
+struct BoundSettings {
+  double fb_smoothing = 0.01;  // eps of the smoothed Fischer-Burmeister function
+};
 
 /// One working rotor's entries of a stage: thrust u and the bound variables (a, b).
 struct RotorStage {
@@ -47,6 +53,10 @@ class DummyInputBounds {
  public:
   static constexpr BoundFormulation formulation = BoundFormulation::dummy;
   static constexpr std::string_view name = "dummy";
+  static constexpr std::string_view stage_layout = "working rotors only: [u, u', mu] per stage";
+
+  DummyInputBounds() = default;
+  explicit DummyInputBounds(const BoundSettings&) {}
 
   /// The bound term of L (21): -r' u'.
   static double cost(const RotorWeights& w, const RotorStage& s) { return -w.r_dummy * s.a; }
@@ -94,10 +104,13 @@ class FischerBurmeisterBounds {
  public:
   static constexpr BoundFormulation formulation = BoundFormulation::fischer_burmeister;
   static constexpr std::string_view name = "fischer_burmeister";
+  static constexpr std::string_view stage_layout =
+      "working rotors only: [u, nu_lo, nu_hi] per stage (Fischer-Burmeister bounds)";
 
+  explicit FischerBurmeisterBounds(const BoundSettings& s) : FischerBurmeisterBounds(s.fb_smoothing) {}
   /// eps of phi [sqrt(N * cost unit)]. Throws ParameterError ("/fb_smoothing") unless positive
   /// and finite.
-  explicit FischerBurmeisterBounds(double smoothing = 0.01) : eps_(smoothing) {
+  explicit FischerBurmeisterBounds(double smoothing = BoundSettings{}.fb_smoothing) : eps_(smoothing) {
     if (!(std::isfinite(smoothing) && smoothing > 0.0)) {
       throw ParameterError("/fb_smoothing", "fb_smoothing must be positive and finite");
     }

@@ -7,9 +7,6 @@
 #include <sstream>
 #include <vector>
 
-#include "model/euler_model.hpp"
-#include "model/quaternion_model.hpp"
-#include "model/state_conversion.hpp"
 #include "ocp/problem.hpp"
 #include "sim/controller.hpp"
 #include "solver/cgmres_solver.hpp"
@@ -19,6 +16,8 @@ namespace hexmpc::sim {
 /// Figures a C/GMRES run reports in its summary.
 struct CgmresReport {
   std::string model;
+  std::string bounds, stage_layout;  // the bound policy's name and its stage layout of U
+  solver::Preconditioner preconditioner = solver::Preconditioner::none;
   int decision_dimension = 0;
   int working_rotors = 0;
   solver::InitialResult initial;
@@ -28,9 +27,18 @@ struct CgmresReport {
   std::vector<double> update_us;  // one per update, steady clock, reserved up front
 };
 
+namespace detail {
+template <class Model, class = void>
+struct singular_at_pitch90 : std::false_type {};
+template <class Model>
+struct singular_at_pitch90<Model, std::void_t<decltype(Model::kSingularAtPitch90)>>
+    : std::bool_constant<Model::kSingularAtPitch90> {};
+}  // namespace detail
+
 class CgmresControllerBase : public Controller {
  public:
   const CgmresReport& report() const { return report_; }
+  std::vector<ControllerPhase> phases() const override { return {{name(), &report_, 0.0, std::nullopt}}; }
   std::vector<std::string> extra_columns() const override {
     return {"u1_dummy", "u2_dummy", "u3_dummy", "u4_dummy", "u5_dummy", "u6_dummy", "opt_error", "update_us"};
   }
@@ -58,6 +66,9 @@ class CgmresController final : public CgmresControllerBase {
       : problem_(Model(airframe), ocp::ThrustBounds(airframe), failure, weights, references, bounds),
         solver_(problem_, settings) {
     report_.model = std::string(Model::name);
+    report_.bounds = std::string(Bounds::name);
+    report_.stage_layout = std::string(Bounds::stage_layout);
+    report_.preconditioner = settings.preconditioner;
     report_.decision_dimension = solver_.decision_dimension();
     report_.working_rotors = problem_.working_count();
     report_.update_us.reserve(static_cast<std::size_t>(std::max(0L, expected_updates)));
@@ -66,9 +77,9 @@ class CgmresController final : public CgmresControllerBase {
   std::string name() const override { return "cgmres-" + std::string(Model::name); }
 
   ControlOutput control(double t, const State& measured) override {
-    const typename Model::State x = to_model_state(measured);
+    const typename Model::State x = Model::from_plant_state(measured);
     ControlOutput out;
-    if constexpr (std::is_same_v<Model, model::EulerModel>) {
+    if constexpr (detail::singular_at_pitch90<Model>::value) {
       if (std::abs(std::cos(x[Model::kAttitude + 1])) < std::abs(std::cos(closest_pitch_))) {
         closest_pitch_ = x[Model::kAttitude + 1];
         closest_pitch_t_ = t;
@@ -104,7 +115,7 @@ class CgmresController final : public CgmresControllerBase {
       if (r.status == solver::UpdateStatus::residual_limit) {
         os << " (||F|| = " << r.optimality_error << " > residual_limit " << solver_.settings().residual_limit << ")";
       }
-      if constexpr (std::is_same_v<Model, model::EulerModel>) {
+      if constexpr (detail::singular_at_pitch90<Model>::value) {
         // Name the cause when the Euler-angle prediction ran into gimbal lock.
         const auto [pitch, stage] = closest_predicted_pitch(t, x);
         const double limit = std::sin(kEulerSingularMarginDeg * kPi / 180.0);
@@ -149,14 +160,6 @@ class CgmresController final : public CgmresControllerBase {
       }
     }
     return {worst, worst_stage};
-  }
-
-  static typename Model::State to_model_state(const State& xq) {
-    if constexpr (std::is_same_v<Model, model::EulerModel>) {
-      return model::to_euler_state(xq);
-    } else {
-      return xq;
-    }
   }
 
   ControlOutput& fail(ControlOutput& out, double, solver::UpdateStatus s, const std::string& message) {

@@ -51,6 +51,21 @@ class SwitchingController final : public Controller {
     out[columns_] = switched_ ? 1.0 : 0.0;
   }
 
+  /// The first controller's phases up to the switch, then the second's from it (none when the
+  /// run ended before the switch).
+  std::vector<ControllerPhase> phases() const override {
+    auto out = first_->phases();
+    for (auto& p : out) p.to = switched_ ? std::optional<double>(switched_at_) : std::nullopt;
+    for (auto p : second_->phases()) {
+      p.from = switched_ ? std::optional<double>(switched_at_) : std::nullopt;
+      out.push_back(p);
+    }
+    return out;
+  }
+  std::optional<SwitchEvent> switch_event() const override {
+    return SwitchEvent{switched_, switched_at_, command_before_switch_, command_at_switch_};
+  }
+
   bool switched() const { return switched_; }
   double switched_at() const { return switched_at_; }  // the sample the second took over at
   double switch_time() const { return switch_time_; }

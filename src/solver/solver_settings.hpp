@@ -1,5 +1,7 @@
 #pragma once
 // Settings of the C/GMRES method (Table 5 defaults) and of its Newton start-up (17).
+#include "model/named_enum.hpp"
+
 namespace hexmpc::solver {
 
 /// Right preconditioner of the GMRES solve of (15).
@@ -9,6 +11,9 @@ namespace hexmpc::solver {
 ///    (Problem::rotor_jacobian), inverted once per update (stage_block_preconditioner.hpp). GMRES
 ///    solves (A M^-1) y = b and U_dot = M^-1 y; the fixed point is the same.
 enum class Preconditioner { none, stage_block };
+/// Their scenario names (/controller/preconditioner).
+inline constexpr NameTable<Preconditioner, 2> kPreconditionerNames{
+    {{Preconditioner::none, "none"}, {Preconditioner::stage_block, "stage_block"}}};
 
 struct SolverSettings {
   int N = 50;              // grid points on the horizon (Table 5)

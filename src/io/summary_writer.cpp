@@ -1,0 +1,192 @@
+#include "io/summary_writer.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "io/system_info.hpp"
+#include "model/attitude.hpp"
+#include "sim/cgmres_controller.hpp"
+
+namespace hexmpc::io {
+
+using nlohmann::json;
+
+namespace {
+
+json vec(const double* p, int n) {
+  json out = json::array();
+  for (int i = 0; i < n; ++i) out.push_back(p[i]);
+  return out;
+}
+
+json cgmres_json(const sim::CgmresReport& c) {
+  json g;
+  g["model"] = c.model;
+  g["layout"] = c.stage_layout;
+  g["bounds"] = c.bounds;
+  g["preconditioner"] = name_of(solver::kPreconditionerNames, c.preconditioner);
+  g["working_rotors"] = c.working_rotors;
+  g["decision_dimension"] = c.decision_dimension;
+  g["initial_solve"] = {{"status", solver::to_string(c.initial.status)},
+                        {"converged", c.initial.converged},
+                        {"iterations", c.initial.iterations},
+                        {"residual_norm", c.initial.residual_norm},
+                        {"optimality_error", c.initial.optimality_error}};
+  g["updates"] = c.updates;
+  g["max_opt_error"] = c.max_optimality_error;
+  g["max_opt_error_t"] = c.max_optimality_error_t;
+  return g;
+}
+
+// The controller's figures: a single C/GMRES phase at the top level; across a switch, every
+// phase under "phases" and the one flying at the end at the top level.
+json controller_json(const sim::Controller& controller, const ResolvedYawRate& yaw) {
+  json j = {{"name", controller.name()}};
+  if (yaw.enabled) {
+    j["yaw_rate_reference"] = {{"w3bar", yaw.w3bar}, {"t_mid", yaw.t_mid},
+                               {"source", yaw.equilibrium.is_null() ? "scenario" : "equilibrium"}};
+    if (!yaw.equilibrium.is_null()) j["yaw_rate_reference"]["equilibrium"] = yaw.equilibrium;
+  }
+  const auto phases = controller.phases();
+  if (phases.size() == 1) {
+    if (phases[0].cgmres) j.update(cgmres_json(*phases[0].cgmres));
+    return j;
+  }
+  json all = json::array();
+  std::size_t flying = 0;
+  for (std::size_t i = 0; i < phases.size(); ++i) {
+    const auto& p = phases[i];
+    json g = p.cgmres ? cgmres_json(*p.cgmres) : json::object();
+    g["name"] = p.name;
+    g["from"] = p.from ? json(*p.from) : json(nullptr);  // null: the run ended before this phase
+    if (p.to) g["to"] = *p.to;
+    if (p.from) flying = i;
+    all.push_back(g);
+  }
+  j.update(all[flying]);
+  j["phases"] = all;
+  return j;
+}
+
+json events_json(const RunFacts& f) {
+  const Scenario& s = f.scenario;
+  const sim::RunRecord& r = f.record;
+  const auto nullable = [](double v) { return std::isnan(v) ? json(nullptr) : json(v); };
+  const auto window_json = [&](const sim::WindowMetrics& w) {
+    return json{{"t_from", w.spec.t_from}, {"t_to", w.spec.t_to}, {"complete", w.complete(s.controller.dt)},
+                {"start_altitude", w.start_altitude},
+                {"max_altitude_drop", w.started ? json(w.max_altitude_drop) : json(nullptr)},
+                {"max_altitude_drop_t", w.max_altitude_drop_t},
+                {"max_tilt_deg", w.max_tilt_deg}, {"max_tilt_t", w.max_tilt_t},
+                {"max_vertical_error", w.max_vertical_error}, {"max_horizontal_error", w.max_horizontal_error}};
+  };
+  const sim::WindowMetrics& lost = r.windows.at(0);
+  const sim::WindowMetrics& hold = r.windows.at(1);
+  json ev;
+  ev["failure"] = {{"time", s.failure.time}, {"rotors", s.failure.rotors.stopped_rotors()},
+                   {"stopped_thrust", s.failure.stopped_thrust == sim::StoppedThrust::zero ? "zero" : "u_min"}};
+  json a = window_json(lost);
+  const bool by_drop = !std::isnan(lost.altitude_drop_exceeded_t), by_tilt = !std::isnan(lost.tilt_exceeded_t);
+  a["altitude_drop_limit"] = lost.spec.altitude_drop_limit;
+  a["tilt_limit_deg"] = lost.spec.tilt_limit_deg;
+  a["altitude_drop_exceeded_t"] = nullable(lost.altitude_drop_exceeded_t);
+  a["tilt_exceeded_t"] = nullable(lost.tilt_exceeded_t);
+  a["lost_control"] = by_drop || by_tilt;
+  a["lost_control_by"] = by_drop && by_tilt ? json(lost.altitude_drop_exceeded_t <= lost.tilt_exceeded_t
+                                                        ? "altitude_drop, then tilt" : "tilt, then altitude_drop")
+                         : by_drop ? json("altitude_drop") : by_tilt ? json("tilt") : json(nullptr);
+  ev["after_failure"] = a;
+  if (const auto sw = f.controller.switch_event()) {
+    json w = {{"time", s.controller_switch.time}, {"delay", s.controller_switch.delay}, {"switched", sw->switched}};
+    if (sw->switched) {
+      w["switched_at"] = sw->switched_at;
+      w["command_before"] = vec(sw->command_before.data(), 6);
+      w["command_after"] = vec(sw->command_after.data(), 6);
+      double jump = 0.0;
+      for (int i = 1; i <= kRotorCount; ++i) {
+        if (s.failure.rotors.is_working(i)) jump = std::max(jump, std::abs(sw->command_after[i - 1] - sw->command_before[i - 1]));
+      }
+      w["max_working_rotor_jump"] = jump;
+    }
+    ev["controller_switch"] = w;
+  }
+  json h = window_json(hold);
+  h["held"] = f.recovery["checks"]["hold_vertical_error"]["pass"].get<bool>() &&
+              f.recovery["checks"]["hold_horizontal_error"]["pass"].get<bool>() && hold.complete(s.controller.dt);
+  ev["hold"] = h;
+  return ev;
+}
+
+}  // namespace
+
+double quantile_of_sorted(const std::vector<double>& sorted, double p) {
+  const double pos = p * static_cast<double>(sorted.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const auto hi = std::min(lo + 1, sorted.size() - 1);
+  return sorted[lo] + (pos - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
+}
+
+json timing_statistics(std::vector<double> us) {
+  if (us.empty()) return {{"count", 0}};
+  std::sort(us.begin(), us.end());
+  auto q = [&](double p) { return quantile_of_sorted(us, p); };
+  double sum = 0.0;
+  for (double v : us) sum += v;
+  return {{"count", us.size()}, {"mean", sum / static_cast<double>(us.size())}, {"median", q(0.5)},
+          {"p99", q(0.99)}, {"max", us.back()}, {"clock", "steady_clock, update() only"}};
+}
+
+std::vector<double> update_times(const sim::Controller& controller) {
+  std::vector<double> us;
+  for (const auto& p : controller.phases()) {
+    if (p.cgmres) us.insert(us.end(), p.cgmres->update_us.begin(), p.cgmres->update_us.end());
+  }
+  return us;
+}
+
+json run_summary(const RunFacts& f) {
+  const Scenario& s = f.scenario;
+  const sim::RunRecord& r = f.record;
+  const auto& x = r.final_state;
+  const Vec3 eta = model::quaternion_to_euler(x.segment<4>(9));
+  const auto& m = r.metrics;
+  json j;
+  j["status"] = to_string(f.verdict);
+  j["message"] = r.outcome.message;
+  if (!f.warnings.empty()) j["warnings"] = f.warnings;
+  j["ended_at"] = {{"t", r.outcome.t}, {"step", r.outcome.step}, {"samples_completed", r.samples}};
+  j["final"] = {{"t", r.outcome.t},
+                {"position", vec(x.data(), 3)},
+                {"position_error", m.final_position_error},
+                {"velocity", vec(x.data() + 3, 3)},
+                {"angular_velocity", vec(x.data() + 6, 3)},
+                {"quaternion", vec(x.data() + 9, 4)},
+                {"quaternion_norm", x.segment<4>(9).norm()},
+                {"euler_angles", vec(eta.data(), 3)},
+                {"tilt_deg", m.final_tilt_deg}};
+  j["metrics"] = {{"min_altitude", m.min_altitude},
+                  {"min_altitude_t", m.min_altitude_t},
+                  {"max_tilt_deg", m.max_tilt_deg},
+                  {"final_window",
+                   {{"max_horizontal_error", m.window_max_horizontal_error},
+                    {"max_vertical_error", m.window_max_vertical_error},
+                    {"max_tilt_deg", m.window_max_tilt_deg},
+                    {"mean_drift", m.window_mean_drift}}}};
+  j["recovery"] = f.recovery;
+  j["saturation"] = {{"saturated_samples", r.saturation.saturated_samples},
+                     {"max_violation", r.saturation.max_violation},
+                     {"max_violation_rotor", r.saturation.max_violation_rotor},
+                     {"max_violation_t", r.saturation.max_violation_t},
+                     {"max_violation_after_settle", r.saturation.max_violation_after_settle}};
+  j["integrator"] = {{"steps", r.plant_steps}, {"reinitialisations", r.plant_reinits}};
+  j["timing"] = {{"wall_s", f.wall_s}};
+  j["controller"] = controller_json(f.controller, f.yaw);
+  if (const auto us = update_times(f.controller); !us.empty()) j["timing"]["update_us"] = timing_statistics(us);
+  if (has_in_flight_failure(s)) j["events"] = events_json(f);
+  j["scenario"] = s.resolved;
+  j["scenario_file"] = s.source;
+  j["software"] = software_and_machine();
+  return j;
+}
+
+}  // namespace hexmpc::io
