@@ -6,6 +6,7 @@
 
 #include "io/json_reader.hpp"
 #include "io/paper_tables.hpp"
+#include "io/scenario_fields.hpp"
 #include "io/schedule_csv.hpp"
 #include "model/errors.hpp"
 
@@ -22,13 +23,7 @@ void require_non_negative(ObjectReader& r, const std::string& key, const std::ar
 model::AirframeParameters read_airframe(ObjectReader r) {
   // Table 4; an invalid combination is reported at the field it names.
   model::AirframeParameters p;
-  p.mass = r.number("mass", p.mass);
-  p.gravity = r.number("gravity", p.gravity);
-  p.arm_length = r.number("arm_length", p.arm_length);
-  p.rotor_coefficient = r.number("rotor_coefficient", p.rotor_coefficient);
-  p.drag_coefficient = r.number("drag_coefficient", p.drag_coefficient);
-  p.u_min = r.number("u_min", p.u_min);
-  p.u_max = r.number("u_max", p.u_max);
+  read_fields(r, p, fields::kAirframe);
   if (const json* I = r.get("inertia")) {
     const std::string path = r.child_path("inertia");
     if (I->is_object()) {
@@ -59,12 +54,19 @@ model::AirframeParameters read_airframe(ObjectReader r) {
   return p;
 }
 
-FailureSection read_failure(ObjectReader r) {
+FailureSection read_failure(ObjectReader r, ReadForm form) {
   FailureSection f;
   const json* c = r.get("case");
   const json* s = r.get("stopped_rotors");
-  if (c && s) r.fail("stopped_rotors", "give either \"case\" or \"stopped_rotors\", not both");
-  if (c) {
+  if (c && s && form == ReadForm::file) r.fail("stopped_rotors", "give either \"case\" or \"stopped_rotors\", not both");
+  if (c && s) {  // a resolved scenario names both: they must agree
+    const int k = static_cast<int>(r.integer("case", 0, 1, 7));
+    if (!s->is_array() || s->get<std::vector<int>>() != model::paper_case_stopped_rotors(k)) {
+      r.fail("stopped_rotors", "expected the stopped rotors of case " + std::to_string(k) + ", got " + s->dump());
+    }
+    f.paper_case = k;
+    f.rotors = model::RotorFailure::paper_case(k);
+  } else if (c) {
     f.paper_case = static_cast<int>(r.integer("case", 0, 1, 7));
     f.rotors = model::RotorFailure::paper_case(f.paper_case);
   } else if (s) {
@@ -89,17 +91,21 @@ FailureSection read_failure(ObjectReader r) {
                                  f.rotors.describe() + ". `hexmpc equilibrium --stopped` tells whether any "
                                  "hover exists for a larger set");
   }
-  f.stopped_thrust = r.choice("stopped_thrust", "zero", {"zero", "u_min"}) == "zero" ? sim::StoppedThrust::zero
-                                                                                    : sim::StoppedThrust::u_min;
+  f.stopped_thrust = r.named("stopped_thrust", sim::StoppedThrust::zero, sim::kStoppedThrustNames);
   f.time = r.non_negative("time", 0.0);
+  if (form == ReadForm::resolved) {  // the echo of the rotors not stopped must agree
+    const json* w = r.get("working_rotors");
+    if (w && (!w->is_array() || w->get<std::vector<int>>() != f.rotors.working_rotors())) {
+      r.fail("working_rotors", "expected the rotors not stopped, " + json(f.rotors.working_rotors()).dump() + ", got " + w->dump());
+    }
+  }
   r.finish();
   return f;
 }
 
 sim::SensorChannel read_channel(ObjectReader r) {
   sim::SensorChannel c;
-  c.rate = r.non_negative("rate", 0.0);
-  c.noise_std = r.non_negative("noise_std", 0.0);
+  read_fields(r, c, fields::kSensorChannel);
   r.finish();
   return c;
 }
@@ -114,9 +120,7 @@ sim::SensorSettings read_sensors(ObjectReader r, const json* section) {
   s.ideal = false;
   s.position = read_channel(r.object("position"));
   ObjectReader v = r.object("velocity");
-  s.velocity = v.choice("source", "true_state", {"true_state", "position_difference"}) == "true_state"
-                   ? sim::VelocitySource::true_state
-                   : sim::VelocitySource::position_difference;
+  s.velocity = v.named("source", sim::VelocitySource::true_state, sim::kVelocitySourceNames);
   s.velocity_noise_std = v.non_negative("noise_std", 0.0);
   if (s.velocity == sim::VelocitySource::position_difference && s.velocity_noise_std > 0.0) {
     v.fail("noise_std", "a differenced velocity carries the position noise; set /sensors/position/noise_std instead");
@@ -130,7 +134,7 @@ sim::SensorSettings read_sensors(ObjectReader r, const json* section) {
   return s;
 }
 
-InitialStateSection read_initial_state(ObjectReader r) {
+InitialStateSection read_initial_state(ObjectReader r, ReadForm form) {
   // Sec. 4.2: xi = 0, xi_dot = [1 0 -2], w = [0 2 0], q = [0.697 0 0.717 0].
   InitialStateSection s;
   const auto p = r.fixed<3>("position", {0, 0, 0});
@@ -152,6 +156,12 @@ InitialStateSection read_initial_state(ObjectReader r) {
   if (!(s.given_quaternion_norm > 1e-6)) r.fail("quaternion", "expected a non-zero quaternion");
   s.quaternion_normalised = std::abs(s.given_quaternion_norm - 1.0) > 1e-15;
   q /= s.given_quaternion_norm;  // Eq. (5) is a rotation only for |q| = 1 (paper-notes.md)
+  if (form == ReadForm::resolved) {
+    // What the file gave before the quaternion above was normalised (it is unit already).
+    if (std::abs(s.given_quaternion_norm - 1.0) > 1e-12) r.fail("quaternion", "expected a unit quaternion in a resolved scenario");
+    s.given_quaternion_norm = r.positive("given_quaternion_norm", 1.0);
+    s.quaternion_normalised = r.boolean("quaternion_normalised", false);
+  }
   s.x << p[0], p[1], p[2], v[0], v[1], v[2], w[0], w[1], w[2], q[0], q[1], q[2], q[3];
   r.finish();
   return s;
@@ -180,7 +190,7 @@ void require_bound_weights(const CostSection& k, const model::RotorFailure& roto
 }
 
 ControllerSection read_controller(ObjectReader r, const model::AirframeParameters& a, const FailureSection& f,
-                                  const std::filesystem::path& base_dir) {
+                                  const std::filesystem::path& base_dir, ReadForm form) {
   ControllerSection c;
   c.type = r.named("type", c.type, kControllerTypeNames);
   c.dt = r.positive("dt", c.dt);
@@ -192,6 +202,10 @@ ControllerSection read_controller(ObjectReader r, const model::AirframeParameter
       const std::filesystem::path file = base_dir / r.string("schedule", "");
       c.open_loop.schedule_file = file.string();
       c.open_loop.schedule = read_thrust_schedule(file);
+      if (form == ReadForm::resolved) {
+        const long rows = static_cast<long>(c.open_loop.schedule.t.size());
+        if (r.integer("schedule_rows", rows, 0, 1L << 53) != rows) r.fail("schedule_rows", "expected " + std::to_string(rows) + " (the rows of the schedule)");
+      }
     } else {
       r.get("schedule");
       const double hover = a.mass * a.gravity / f.rotors.working_count();
@@ -204,17 +218,9 @@ ControllerSection read_controller(ObjectReader r, const model::AirframeParameter
     CgmresSection& g = c.cgmres;
     solver::SolverSettings& v = g.solver;  // defaults: Table 5 (solver/solver_settings.hpp)
     g.model = r.named("model", g.model, sim::AttitudeModels::names);
-    v.N = static_cast<int>(r.integer("N", v.N, 1, 100000));
-    v.Tf = r.positive("T_f", v.Tf);
-    v.alpha = r.positive("alpha", v.alpha);
-    v.zeta = r.positive("zeta", v.zeta);
-    v.kmax = static_cast<int>(r.integer("kmax", v.kmax, 1, 1000000));
+    read_fields(r, v, fields::kSolver);
     const long dim = 3L * v.N * f.rotors.working_count();
     if (v.kmax > dim) r.fail("kmax", "expected kmax <= dim U = " + std::to_string(dim) + ", got " + std::to_string(v.kmax));
-    v.fd_step = r.positive("fd_step", v.fd_step);
-    v.newton_tolerance = r.positive("newton_tolerance", v.newton_tolerance);
-    v.newton_max_iterations = static_cast<int>(r.integer("newton_max_iterations", v.newton_max_iterations, 1, 100000));
-    v.residual_limit = r.positive("residual_limit", v.residual_limit);
     g.bounds = r.named("bounds", g.bounds, sim::BoundPolicies::names);
     g.bound_settings.fb_smoothing = r.positive("fb_smoothing", g.bound_settings.fb_smoothing);
     v.preconditioner = r.named("preconditioner", v.preconditioner, solver::kPreconditionerNames);
@@ -290,30 +296,17 @@ sim::ClosedLoopSettings read_simulation(ObjectReader r, RecoveryCriteria& rec, F
   sim::ClosedLoopSettings s;
   s.duration = r.positive("duration", s.duration);
   ObjectReader ir = r.object("integrator");
-  s.integrator.method = ir.choice("method", "adams", {"adams", "bdf"}) == "adams" ? sim::IntegratorMethod::adams
-                                                                                 : sim::IntegratorMethod::bdf;
-  s.integrator.rtol = ir.positive("rtol", s.integrator.rtol);
-  s.integrator.atol = ir.positive("atol", s.integrator.atol);
-  s.integrator.max_steps = ir.integer("max_steps", s.integrator.max_steps, 1, 1000000000L);
+  s.integrator.method = ir.named("method", sim::IntegratorMethod::adams, sim::kIntegratorMethodNames);
+  read_fields(ir, s.integrator, fields::kIntegrator);
   ir.finish();
   ObjectReader rr = r.object("recovery");
   const bool window_given = rr.has("window");
-  rec.window = rr.positive("window", std::min(rec.window, s.duration));
-  rec.max_horizontal_error = rr.positive("max_horizontal_error", rec.max_horizontal_error);
-  rec.max_vertical_error = rr.positive("max_vertical_error", rec.max_vertical_error);
-  rec.max_tilt_deg = rr.positive("max_tilt_deg", rec.max_tilt_deg);
-  rec.max_mean_drift = rr.positive("max_mean_drift", rec.max_mean_drift);
-  rec.thrust_bound_tolerance = rr.non_negative("thrust_bound_tolerance", rec.thrust_bound_tolerance);
-  rec.t_settle = rr.non_negative("t_settle", rec.t_settle);
+  rec.window = std::min(rec.window, s.duration);  // the default window fits the run
+  read_fields(rr, rec, fields::kRecovery);
   rr.finish();
   if (window_given && rec.window > s.duration) rr.fail("window", "expected a window no longer than the duration");
   ObjectReader fr = r.object("failure_response");
-  resp.loss_window = fr.positive("loss_window", resp.loss_window);
-  resp.loss_altitude_drop = fr.positive("loss_altitude_drop", resp.loss_altitude_drop);
-  resp.loss_tilt_deg = fr.positive("loss_tilt_deg", resp.loss_tilt_deg);
-  resp.hold_window = fr.positive("hold_window", resp.hold_window);
-  resp.hold_max_vertical_error = fr.positive("hold_max_vertical_error", resp.hold_max_vertical_error);
-  resp.hold_max_horizontal_error = fr.positive("hold_max_horizontal_error", resp.hold_max_horizontal_error);
+  read_fields(fr, resp, fields::kFailureResponse);
   fr.finish();
   r.finish();
   return s;
@@ -356,12 +349,12 @@ json resolved_json(const Scenario& s) {
   const auto& a = s.airframe;
   json I = json::array();
   for (int i = 0; i < 3; ++i) I.push_back({a.inertia(i, 0), a.inertia(i, 1), a.inertia(i, 2)});
-  j["airframe"] = {{"mass", a.mass}, {"gravity", a.gravity}, {"arm_length", a.arm_length},
-                   {"rotor_coefficient", a.rotor_coefficient}, {"drag_coefficient", a.drag_coefficient},
-                   {"u_min", a.u_min}, {"u_max", a.u_max}, {"inertia", I}};
+  j["airframe"] = json::object();
+  write_fields(j["airframe"], a, fields::kAirframe);
+  j["airframe"]["inertia"] = I;
   j["failure"] = {{"stopped_rotors", s.failure.rotors.stopped_rotors()},
                   {"working_rotors", s.failure.rotors.working_rotors()},
-                  {"stopped_thrust", s.failure.stopped_thrust == sim::StoppedThrust::zero ? "zero" : "u_min"}};
+                  {"stopped_thrust", name_of(sim::kStoppedThrustNames, s.failure.stopped_thrust)}};
   if (s.failure.paper_case) j["failure"]["case"] = s.failure.paper_case;
   j["failure"]["time"] = s.failure.time;
   const auto& x = s.initial_state.x;
@@ -379,13 +372,11 @@ json resolved_json(const Scenario& s) {
     }
   } else {
     const auto& g = c.cgmres;
-    const auto& v = g.solver;
-    j["controller"].update({{"model", name_of(sim::AttitudeModels::names, g.model)}, {"N", v.N}, {"T_f", v.Tf},
-                            {"alpha", v.alpha}, {"zeta", v.zeta}, {"kmax", v.kmax}, {"fd_step", v.fd_step},
-                            {"newton_tolerance", v.newton_tolerance}, {"newton_max_iterations", v.newton_max_iterations},
-                            {"residual_limit", v.residual_limit}, {"bounds", name_of(sim::BoundPolicies::names, g.bounds)},
+    write_fields(j["controller"], g.solver, fields::kSolver);
+    j["controller"].update({{"model", name_of(sim::AttitudeModels::names, g.model)},
+                            {"bounds", name_of(sim::BoundPolicies::names, g.bounds)},
                             {"fb_smoothing", g.bound_settings.fb_smoothing},
-                            {"preconditioner", name_of(solver::kPreconditionerNames, v.preconditioner)}});
+                            {"preconditioner", name_of(solver::kPreconditionerNames, g.solver.preconditioner)}});
   }
   j["cost"] = cost_json(s.cost);
   if (s.nominal_cost) j["nominal_controller"] = {{"cost", cost_json(*s.nominal_cost)}};
@@ -395,33 +386,31 @@ json resolved_json(const Scenario& s) {
   }
   const auto& m = s.simulation;
   j["simulation"] = {{"duration", m.duration},
-                     {"integrator", {{"method", m.integrator.method == sim::IntegratorMethod::adams ? "adams" : "bdf"},
-                                     {"rtol", m.integrator.rtol}, {"atol", m.integrator.atol},
-                                     {"max_steps", m.integrator.max_steps}}},
-                     {"recovery", {{"window", s.recovery.window}, {"max_horizontal_error", s.recovery.max_horizontal_error},
-                                   {"max_vertical_error", s.recovery.max_vertical_error},
-                                   {"max_tilt_deg", s.recovery.max_tilt_deg}, {"max_mean_drift", s.recovery.max_mean_drift},
-                                   {"thrust_bound_tolerance", s.recovery.thrust_bound_tolerance},
-                                   {"t_settle", s.recovery.t_settle}}}};
+                     {"integrator", {{"method", name_of(sim::kIntegratorMethodNames, m.integrator.method)}}},
+                     {"recovery", json::object()}};
+  write_fields(j["simulation"]["integrator"], m.integrator, fields::kIntegrator);
+  write_fields(j["simulation"]["recovery"], s.recovery, fields::kRecovery);
   if (s.failure.time > 0.0 || s.controller_switch.enabled) {
-    const auto& f = s.failure_response;
-    j["simulation"]["failure_response"] = {
-        {"loss_window", f.loss_window}, {"loss_altitude_drop", f.loss_altitude_drop}, {"loss_tilt_deg", f.loss_tilt_deg},
-        {"hold_window", f.hold_window}, {"hold_max_vertical_error", f.hold_max_vertical_error},
-        {"hold_max_horizontal_error", f.hold_max_horizontal_error}};
+    j["simulation"]["failure_response"] = json::object();
+    write_fields(j["simulation"]["failure_response"], s.failure_response, fields::kFailureResponse);
   }
   if (!m.sensors.ideal) {
-    const auto ch = [](const sim::SensorChannel& c) { return json{{"rate", c.rate}, {"noise_std", c.noise_std}}; };
+    const auto ch = [](const sim::SensorChannel& c) {
+      json j = json::object();
+      write_fields(j, c, fields::kSensorChannel);
+      return j;
+    };
     const auto& n = m.sensors;
     j["sensors"] = {{"position", ch(n.position)},
-                    {"velocity", {{"source", n.velocity == sim::VelocitySource::true_state ? "true_state" : "position_difference"},
+                    {"velocity", {{"source", name_of(sim::kVelocitySourceNames, n.velocity)},
                                   {"noise_std", n.velocity_noise_std}}},
                     {"attitude", ch(n.attitude)}, {"body_rates", ch(n.body_rates)},
                     {"delay", n.delay}, {"seed", n.seed}};
   } else {
     j["sensors"] = nullptr;
   }
-  j["output"] = {{"trace", s.output.trace}, {"trace_every", s.output.trace_every}};
+  j["output"] = json::object();
+  write_fields(j["output"], s.output, fields::kOutput);
   return j;
 }
 
@@ -431,16 +420,16 @@ model::AirframeParameters parse_airframe(const json& object, const std::string& 
   return read_airframe(ObjectReader(object, file, path));
 }
 
-Scenario parse_scenario(const json& doc, const std::string& file, const std::filesystem::path& base_dir) {
+Scenario parse_scenario(const json& doc, const std::string& file, const std::filesystem::path& base_dir, ReadForm form) {
   ObjectReader top(doc, file, "");
   Scenario s;
   s.source = file;
   s.name = top.string("name", std::filesystem::path(file).stem().string());
   s.description = top.string("description", "");
   s.airframe = read_airframe(top.object("airframe"));
-  s.failure = read_failure(top.object("failure"));
-  s.initial_state = read_initial_state(top.object("initial_state"));
-  s.controller = read_controller(top.object("controller"), s.airframe, s.failure, base_dir);
+  s.failure = read_failure(top.object("failure"), form);
+  s.initial_state = read_initial_state(top.object("initial_state"), form);
+  s.controller = read_controller(top.object("controller"), s.airframe, s.failure, base_dir, form);
   s.cost = read_cost(top.object("cost"), s.airframe, s.failure);
   if (s.controller.type == ControllerType::cgmres) {
     require_bound_weights(s.cost, s.failure.rotors, s.controller.cgmres, file, "/cost");
@@ -474,7 +463,9 @@ Scenario parse_scenario(const json& doc, const std::string& file, const std::fil
       wr.fail("delay", "a controller switch needs a /nominal_controller to switch from");
     }
     const bool d = wr.has("delay"), t = wr.has("time");
-    if (d == t) wr.fail(d ? "time" : "delay", "give exactly one of \"delay\" (after the failure) or \"time\" [s]");
+    // A resolved scenario writes the time of a switch given by its delay as well.
+    const bool both_resolved = form == ReadForm::resolved && d && t;
+    if (d == t && !both_resolved) wr.fail(d ? "time" : "delay", "give exactly one of \"delay\" (after the failure) or \"time\" [s]");
     ControllerSwitch& c = s.controller_switch;
     c.enabled = true;
     c.alpha = wr.positive("alpha", s.controller.cgmres.solver.alpha);
@@ -482,6 +473,9 @@ Scenario parse_scenario(const json& doc, const std::string& file, const std::fil
     if (d) {
       c.delay = wr.non_negative("delay", 0.0);
       c.time = s.failure.time + c.delay;
+      if (both_resolved && wr.non_negative("time", 0.0) != c.time) {
+        wr.fail("time", "expected /failure/time + delay = " + std::to_string(c.time));
+      }
     } else {
       c.time = wr.non_negative("time", 0.0);
       if (c.time < s.failure.time) wr.fail("time", "expected a switch at or after the failure (/failure/time)");
@@ -496,8 +490,7 @@ Scenario parse_scenario(const json& doc, const std::string& file, const std::fil
   }
   s.simulation.sensors = read_sensors(top.object("sensors"), top.get("sensors"));
   ObjectReader out = top.object("output");
-  s.output.trace = out.boolean("trace", true);
-  s.output.trace_every = static_cast<int>(out.integer("trace_every", 1, 1, 1000000000L));
+  read_fields(out, s.output, fields::kOutput);
   out.finish();
   top.finish();
   s.resolved = resolved_json(s);

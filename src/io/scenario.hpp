@@ -141,8 +141,17 @@ struct Scenario {
 /// Throws InputError naming the file, the JSON path and what was expected.
 Scenario load_scenario(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
 
+/// How a document is read:
+///  - file: a scenario as written by a user (every shipped config);
+///  - resolved: what validate --print and the summary's "scenario" write (Scenario::resolved).
+///    It also names derived values (working_rotors, given_quaternion_norm, quaternion_normalised,
+///    schedule_rows, both case and stopped_rotors, both delay and time of a switch); they are
+///    accepted when they agree with the rest. Reading it gives back the same Scenario.
+enum class ReadForm { file, resolved };
+
 /// Validates an already parsed document; relative paths inside it resolve against `base_dir`.
-Scenario parse_scenario(const nlohmann::json& doc, const std::string& file, const std::filesystem::path& base_dir);
+Scenario parse_scenario(const nlohmann::json& doc, const std::string& file, const std::filesystem::path& base_dir,
+                        ReadForm form = ReadForm::file);
 
 /// Reads an airframe object (the /airframe section, or a whole airframe file when path is "").
 model::AirframeParameters parse_airframe(const nlohmann::json& object, const std::string& file, const std::string& path);

@@ -84,7 +84,7 @@ json events_json(const RunFacts& f) {
   const sim::WindowMetrics& hold = r.windows.at(1);
   json ev;
   ev["failure"] = {{"time", s.failure.time}, {"rotors", s.failure.rotors.stopped_rotors()},
-                   {"stopped_thrust", s.failure.stopped_thrust == sim::StoppedThrust::zero ? "zero" : "u_min"}};
+                   {"stopped_thrust", name_of(sim::kStoppedThrustNames, s.failure.stopped_thrust)}};
   json a = window_json(lost);
   const bool by_drop = !std::isnan(lost.altitude_drop_exceeded_t), by_tilt = !std::isnan(lost.tilt_exceeded_t);
   a["altitude_drop_limit"] = lost.spec.altitude_drop_limit;

@@ -5,11 +5,15 @@
 #include <algorithm>
 
 #include "model/airframe.hpp"
+#include "model/named_enum.hpp"
 #include "model/rotors.hpp"
 
 namespace hexmpc::sim {
 
 enum class StoppedThrust { zero, u_min };
+/// Their scenario names (/failure/stopped_thrust).
+inline constexpr NameTable<StoppedThrust, 2> kStoppedThrustNames{
+    {{StoppedThrust::zero, "zero"}, {StoppedThrust::u_min, "u_min"}}};
 
 struct SaturationStats {
   long saturated_samples = 0;  // samples in which at least one working rotor was clipped

@@ -7,11 +7,15 @@
 #include <string>
 
 #include "model/airframe.hpp"
+#include "model/named_enum.hpp"
 #include "model/quaternion_model.hpp"
 
 namespace hexmpc::sim {
 
 enum class IntegratorMethod { adams, bdf };
+/// Their scenario names (/simulation/integrator/method).
+inline constexpr NameTable<IntegratorMethod, 2> kIntegratorMethodNames{
+    {{IntegratorMethod::adams, "adams"}, {IntegratorMethod::bdf, "bdf"}}};
 
 struct IntegratorSettings {
   IntegratorMethod method = IntegratorMethod::adams;  // Adams-Moulton: the plant is not stiff

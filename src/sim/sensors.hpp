@@ -7,6 +7,8 @@
 // (SensorSettings::ideal) the controller sees the true state at each control sample.
 #include <cstdint>
 #include <string>
+
+#include "model/named_enum.hpp"
 #include <vector>
 
 #include "model/quaternion_model.hpp"
@@ -22,6 +24,9 @@ enum class VelocitySource {
   true_state,          // the true velocity, sampled with the position channel's clock
   position_difference  // (p_k - p_k-1) / (t_k - t_k-1) of the two latest position samples
 };
+/// Their scenario names (/sensors/velocity/source).
+inline constexpr NameTable<VelocitySource, 2> kVelocitySourceNames{
+    {{VelocitySource::true_state, "true_state"}, {VelocitySource::position_difference, "position_difference"}}};
 
 struct SensorSettings {
   bool ideal = true;  // the controller sees the true state; everything below is ignored

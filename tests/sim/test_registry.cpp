@@ -34,6 +34,9 @@ TEST(Registry, EveryClosedSetNamesEachValueOnce) {
   expect_bijective(solver::kPreconditionerNames);
   expect_bijective(io::kControllerTypeNames);
   expect_bijective(io::kRunVerdictNames);
+  expect_bijective(sim::kStoppedThrustNames);
+  expect_bijective(sim::kVelocitySourceNames);
+  expect_bijective(sim::kIntegratorMethodNames);
 }
 
 TEST(Registry, NamesAreTheScenarioNames) {

@@ -1,0 +1,78 @@
+#pragma once
+// The field lists of the scenario's flat sections (io/field_list.hpp): the reader and the
+// resolved writer of io/scenario.cpp both go through them. Sections with structure of their own
+// (/failure, /initial_state, /cost, /sensors' velocity, the airframe's inertia, the closed sets
+// named by NameTables) are read and written by hand beside them.
+#include "io/field_list.hpp"
+#include "io/scenario.hpp"
+
+namespace hexmpc::io::fields {
+
+using model::AirframeParameters;
+
+/// /airframe (Table 4); the combination is checked by model::Airframe.
+inline const FieldList<AirframeParameters, 7> kAirframe{{
+    field<&AirframeParameters::mass>("mass", Range::any, 0, 0, "m [kg]"),
+    field<&AirframeParameters::gravity>("gravity", Range::any, 0, 0, "g [m/s^2]"),
+    field<&AirframeParameters::arm_length>("arm_length", Range::any, 0, 0, "l [m]"),
+    field<&AirframeParameters::rotor_coefficient>("rotor_coefficient", Range::any, 0, 0, "k [m], reaction torque per thrust (Eq. 3)"),
+    field<&AirframeParameters::drag_coefficient>("drag_coefficient", Range::any, 0, 0, "gamma [N m s/rad]"),
+    field<&AirframeParameters::u_min>("u_min", Range::any, 0, 0, "thrust lower bound [N] (18)"),
+    field<&AirframeParameters::u_max>("u_max", Range::any, 0, 0, "thrust upper bound [N] (18)"),
+}};
+
+/// /controller with type cgmres: the solver's settings (Table 5), beside model, bounds,
+/// fb_smoothing and preconditioner.
+inline const FieldList<solver::SolverSettings, 9> kSolver{{
+    field<&solver::SolverSettings::N>("N", Range::integer, 1, 100000, "grid points on the horizon"),
+    field<&solver::SolverSettings::Tf>("T_f", Range::positive, 0, 0, "final horizon length of (16) [s]"),
+    field<&solver::SolverSettings::alpha>("alpha", Range::positive, 0, 0, "horizon growth rate of (16) [1/s]"),
+    field<&solver::SolverSettings::zeta>("zeta", Range::positive, 0, 0, "stabilisation of the continuation (14) [1/s]"),
+    field<&solver::SolverSettings::kmax>("kmax", Range::integer, 1, 1000000, "GMRES iterations per update"),
+    field<&solver::SolverSettings::fd_step>("fd_step", Range::positive, 0, 0, "forward-difference step of the products"),
+    field<&solver::SolverSettings::newton_tolerance>("newton_tolerance", Range::positive, 0, 0, "||(17)|| of the start-up"),
+    field<&solver::SolverSettings::newton_max_iterations>("newton_max_iterations", Range::integer, 1, 100000, "start-up iterations"),
+    field<&solver::SolverSettings::residual_limit>("residual_limit", Range::positive, 0, 0, "||F|| above this ends the run as diverged"),
+}};
+
+/// /simulation/integrator (CVODE), beside method.
+inline const FieldList<sim::IntegratorSettings, 3> kIntegrator{{
+    field<&sim::IntegratorSettings::rtol>("rtol", Range::positive, 0, 0, "relative tolerance"),
+    field<&sim::IntegratorSettings::atol>("atol", Range::positive, 0, 0, "absolute tolerance"),
+    field<&sim::IntegratorSettings::max_steps>("max_steps", Range::integer, 1, 1000000000L, "steps per sample interval"),
+}};
+
+/// /simulation/recovery (issue 4's criteria; window defaults to min(2 s, duration)).
+inline const FieldList<RecoveryCriteria, 7> kRecovery{{
+    field<&RecoveryCriteria::window>("window", Range::positive, 0, 0, "judged over the last window [s]"),
+    field<&RecoveryCriteria::max_horizontal_error>("max_horizontal_error", Range::positive, 0, 0, "[m]"),
+    field<&RecoveryCriteria::max_vertical_error>("max_vertical_error", Range::positive, 0, 0, "[m]"),
+    field<&RecoveryCriteria::max_tilt_deg>("max_tilt_deg", Range::positive, 0, 0, "body z from vertical [deg]"),
+    field<&RecoveryCriteria::max_mean_drift>("max_mean_drift", Range::positive, 0, 0, "mean speed over the window [m/s]"),
+    field<&RecoveryCriteria::thrust_bound_tolerance>("thrust_bound_tolerance", Range::non_negative, 0, 0, "[N] after t_settle"),
+    field<&RecoveryCriteria::t_settle>("t_settle", Range::non_negative, 0, 0, "[s]"),
+}};
+
+/// /simulation/failure_response (Sec. 5.2).
+inline const FieldList<FailureResponseCriteria, 6> kFailureResponse{{
+    field<&FailureResponseCriteria::loss_window>("loss_window", Range::positive, 0, 0, "[s] after the failure"),
+    field<&FailureResponseCriteria::loss_altitude_drop>("loss_altitude_drop", Range::positive, 0, 0, "[m]"),
+    field<&FailureResponseCriteria::loss_tilt_deg>("loss_tilt_deg", Range::positive, 0, 0, "[deg]"),
+    field<&FailureResponseCriteria::hold_window>("hold_window", Range::positive, 0, 0, "[s] from the switch"),
+    field<&FailureResponseCriteria::hold_max_vertical_error>("hold_max_vertical_error", Range::positive, 0, 0, "[m]"),
+    field<&FailureResponseCriteria::hold_max_horizontal_error>("hold_max_horizontal_error", Range::positive, 0, 0, "[m]"),
+}};
+
+/// /sensors/position, /sensors/attitude, /sensors/body_rates (Sec. 5.1).
+inline const FieldList<sim::SensorChannel, 2> kSensorChannel{{
+    field<&sim::SensorChannel::rate>("rate", Range::non_negative, 0, 0, "samples per second (0: every control sample)"),
+    field<&sim::SensorChannel::noise_std>("noise_std", Range::non_negative, 0, 0, "white noise per component"),
+}};
+
+/// /output.
+inline const FieldList<OutputSection, 2> kOutput{{
+    field<&OutputSection::trace>("trace", Range::any, 0, 0, "write trace.csv"),
+    field<&OutputSection::trace_every>("trace_every", Range::integer, 1, 1000000000L, "write every k-th sample"),
+}};
+
+}  // namespace hexmpc::io::fields
