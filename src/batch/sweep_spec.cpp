@@ -75,12 +75,7 @@ ScenarioSource read_source(const json& v, const std::string& file, const std::fi
 }
 
 Distribution read_distribution(ObjectReader& r) {
-  const std::string d = r.choice("distribution", "", {"uniform", "normal", "log_uniform", "unit_quaternion", "uniform_ball"});
-  if (d == "uniform") return Distribution::uniform;
-  if (d == "normal") return Distribution::normal;
-  if (d == "log_uniform") return Distribution::log_uniform;
-  if (d == "unit_quaternion") return Distribution::unit_quaternion;
-  return Distribution::uniform_ball;
+  return r.named("distribution", Distribution::uniform, kDistributionNames);  // (required: checked before)
 }
 
 RandomAxis read_random_axis(ObjectReader r) {
@@ -123,16 +118,7 @@ RandomAxis read_random_axis(ObjectReader r) {
 
 }  // namespace
 
-std::string to_string(Distribution d) {
-  switch (d) {
-    case Distribution::uniform: return "uniform";
-    case Distribution::normal: return "normal";
-    case Distribution::log_uniform: return "log_uniform";
-    case Distribution::unit_quaternion: return "unit_quaternion";
-    case Distribution::uniform_ball: return "uniform_ball";
-  }
-  return "?";
-}
+std::string to_string(Distribution d) { return std::string(name_of(kDistributionNames, d)); }
 
 SweepSpec parse_sweep_spec(const json& doc, const std::string& file, const std::filesystem::path& base_dir) {
   SweepSpec s;

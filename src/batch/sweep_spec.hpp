@@ -11,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "model/named_enum.hpp"
+
 namespace hexmpc::batch {
 
 /// One scenario document a sweep starts from: a file, or an object inside the sweep file.
@@ -28,6 +30,12 @@ struct GridAxis {
 };
 
 enum class Distribution { uniform, normal, log_uniform, unit_quaternion, uniform_ball };
+/// Their names in a sweep file (/random/axes/K/distribution).
+inline constexpr NameTable<Distribution, 5> kDistributionNames{{{Distribution::uniform, "uniform"},
+                                                                {Distribution::normal, "normal"},
+                                                                {Distribution::log_uniform, "log_uniform"},
+                                                                {Distribution::unit_quaternion, "unit_quaternion"},
+                                                                {Distribution::uniform_ball, "uniform_ball"}}};
 
 struct RandomAxis {
   std::string name;

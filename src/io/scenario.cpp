@@ -222,7 +222,7 @@ ControllerSection read_controller(ObjectReader r, const model::AirframeParameter
     const long dim = 3L * v.N * f.rotors.working_count();
     if (v.kmax > dim) r.fail("kmax", "expected kmax <= dim U = " + std::to_string(dim) + ", got " + std::to_string(v.kmax));
     g.bounds = r.named("bounds", g.bounds, sim::BoundPolicies::names);
-    g.bound_settings.fb_smoothing = r.positive("fb_smoothing", g.bound_settings.fb_smoothing);
+    read_fields(r, g.bound_settings, fields::kBoundSettings);
     v.preconditioner = r.named("preconditioner", v.preconditioner, solver::kPreconditionerNames);
     v.dt = c.dt;
   }
@@ -373,9 +373,9 @@ json resolved_json(const Scenario& s) {
   } else {
     const auto& g = c.cgmres;
     write_fields(j["controller"], g.solver, fields::kSolver);
+    write_fields(j["controller"], g.bound_settings, fields::kBoundSettings);
     j["controller"].update({{"model", name_of(sim::AttitudeModels::names, g.model)},
                             {"bounds", name_of(sim::BoundPolicies::names, g.bounds)},
-                            {"fb_smoothing", g.bound_settings.fb_smoothing},
                             {"preconditioner", name_of(solver::kPreconditionerNames, g.solver.preconditioner)}});
   }
   j["cost"] = cost_json(s.cost);

@@ -35,6 +35,12 @@ inline const FieldList<solver::SolverSettings, 9> kSolver{{
     field<&solver::SolverSettings::residual_limit>("residual_limit", Range::positive, 0, 0, "||F|| above this ends the run as diverged"),
 }};
 
+/// /controller with type cgmres: the bound policies' settings (ocp::BoundSettings), beside bounds.
+inline const FieldList<ocp::BoundSettings, 1> kBoundSettings{{
+    field<&ocp::BoundSettings::fb_smoothing>("fb_smoothing", Range::positive, 0, 0,
+                                             "eps of the smoothed Fischer-Burmeister function"),
+}};
+
 /// /simulation/integrator (CVODE), beside method.
 inline const FieldList<sim::IntegratorSettings, 3> kIntegrator{{
     field<&sim::IntegratorSettings::rtol>("rtol", Range::positive, 0, 0, "relative tolerance"),

@@ -5,6 +5,7 @@
 #include <set>
 #include <string>
 
+#include "batch/sweep_spec.hpp"
 #include "io/recovery_judge.hpp"
 #include "io/scenario.hpp"
 #include "sim/registry.hpp"
@@ -37,6 +38,7 @@ TEST(Registry, EveryClosedSetNamesEachValueOnce) {
   expect_bijective(sim::kStoppedThrustNames);
   expect_bijective(sim::kVelocitySourceNames);
   expect_bijective(sim::kIntegratorMethodNames);
+  expect_bijective(batch::kDistributionNames);
 }
 
 TEST(Registry, NamesAreTheScenarioNames) {
