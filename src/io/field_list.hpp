@@ -5,6 +5,9 @@
 // default is the struct's own member initialiser, so it is written once.
 #include <array>
 #include <cstddef>
+#include <cstdint>
+#include <string>
+#include <tuple>
 #include <type_traits>
 
 #include <nlohmann/json.hpp>
@@ -26,6 +29,11 @@ struct Field {
   void (*write)(nlohmann::json&, const S&, const Field&) = nullptr;
 };
 
+template <class T>
+struct is_double_array : std::false_type {};
+template <std::size_t N>
+struct is_double_array<std::array<double, N>> : std::true_type {};
+
 template <auto Member>
 struct member_of;
 template <class S, class T, T S::*M>
@@ -34,7 +42,8 @@ struct member_of<M> {
   using Type = T;
 };
 
-/// The field for member M of a struct (double, int, long or bool), e.g.
+/// The field for member M of a struct (double, int, long, std::uint64_t, bool or an array of
+/// doubles: Range::non_negative for weights), e.g.
 /// field<&SolverSettings::N>("N", Range::integer, 1, 100000, "grid points").
 template <auto M>
 constexpr Field<typename member_of<M>::Struct> field(const char* name, Range range, long min, long max, const char* doc) {
@@ -46,14 +55,26 @@ constexpr Field<typename member_of<M>::Struct> field(const char* name, Range ran
     if constexpr (std::is_same_v<T, bool>) {
       v = r.boolean(d.name, v);
     } else if constexpr (std::is_integral_v<T>) {
-      v = static_cast<T>(r.integer(d.name, v, d.min, d.max));
+      v = static_cast<T>(r.integer(d.name, static_cast<long>(v), d.min, d.max));
+    } else if constexpr (is_double_array<T>::value) {
+      v = r.fixed<std::tuple_size_v<T>>(d.name, v);
+      for (std::size_t i = 0; i < v.size() && d.range == Range::non_negative; ++i) {
+        if (v[i] < 0) r.fail(d.name, "expected weights >= 0, element " + std::to_string(i) + " is " + std::to_string(v[i]));
+      }
     } else {
       static_assert(std::is_same_v<T, double>, "a field is a double, an int, a long or a bool");
       v = d.range == Range::positive ? r.positive(d.name, v)
           : d.range == Range::non_negative ? r.non_negative(d.name, v) : r.number(d.name, v);
     }
   };
-  f.write = [](nlohmann::json& j, const S& s, const Field<S>& d) { j[d.name] = s.*M; };
+  f.write = [](nlohmann::json& j, const S& s, const Field<S>& d) {
+    if constexpr (is_double_array<T>::value) {
+      j[d.name] = nlohmann::json::array();
+      for (double x : s.*M) j[d.name].push_back(x);
+    } else {
+      j[d.name] = s.*M;
+    }
+  };
   return f;
 }
 

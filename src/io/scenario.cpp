@@ -14,12 +14,6 @@ namespace hexmpc::io {
 
 namespace {
 
-template <std::size_t N>
-void require_non_negative(ObjectReader& r, const std::string& key, const std::array<double, N>& v) {
-  for (std::size_t i = 0; i < N; ++i)
-    if (v[i] < 0) r.fail(key, "expected weights >= 0, element " + std::to_string(i) + " is " + std::to_string(v[i]));
-}
-
 model::AirframeParameters read_airframe(ObjectReader r) {
   // Table 4; an invalid combination is reported at the field it names.
   model::AirframeParameters p;
@@ -128,8 +122,7 @@ sim::SensorSettings read_sensors(ObjectReader r, const json* section) {
   v.finish();
   s.attitude = read_channel(r.object("attitude"));
   s.body_rates = read_channel(r.object("body_rates"));
-  s.delay = r.non_negative("delay", 0.0);
-  s.seed = static_cast<std::uint64_t>(r.integer("seed", 1, 0, 9007199254740991L));
+  read_fields(r, s, fields::kSensors);
   r.finish();
   return s;
 }
@@ -246,19 +239,15 @@ CostSection read_cost(ObjectReader r, const model::AirframeParameters& a, const 
       d.input_reference[static_cast<std::size_t>(i)] = w ? share : 0.0;
     }
   }
-  c.state_weights = r.fixed<13>("state_weights", d.state_weights);
-  require_non_negative(r, "state_weights", c.state_weights);
-  c.terminal_state_weights = r.fixed<13>("terminal_state_weights", c.state_weights);
-  require_non_negative(r, "terminal_state_weights", c.terminal_state_weights);
-  c.input_weights = r.fixed<6>("input_weights", d.input_weights);
-  require_non_negative(r, "input_weights", c.input_weights);
-  c.dummy_weights = r.fixed<6>("dummy_weights", d.dummy_weights);
-  require_non_negative(r, "dummy_weights", c.dummy_weights);
-  c.state_reference = r.fixed<9>("state_reference", {});
-  c.quaternion_reference = r.fixed<4>("quaternion_reference", {1, 0, 0, 0});
+  c.state_weights = d.state_weights;  // the case's defaults, Tables 1-3
+  c.input_weights = d.input_weights;
+  c.dummy_weights = d.dummy_weights;
+  c.input_reference = d.input_reference;
+  read_fields(r, c, fields::kCost);
+  c.terminal_state_weights = c.state_weights;
+  read_fields(r, c, fields::kTerminalCost);
   const Vec4 qr(c.quaternion_reference.data());
   if (std::abs(qr.norm() - 1.0) > 1e-9) r.fail("quaternion_reference", "expected a unit quaternion, norm is " + std::to_string(qr.norm()));
-  c.input_reference = r.fixed<6>("input_reference", d.input_reference);
 
   // Eq. (22). Default: the paper's -11.2 rad/s for case 4; the Appendix B solution for 6 and 7.
   YawRateReference& y = c.yaw_rate;
@@ -320,18 +309,10 @@ RecoveryCriteria default_recovery(int paper_case) {
   return c;
 }
 
-template <std::size_t N>
-json arr(const std::array<double, N>& a) {
-  json out = json::array();
-  for (double v : a) out.push_back(v);
-  return out;
-}
-
 json cost_json(const CostSection& k) {
-  json j = {{"state_weights", arr(k.state_weights)}, {"terminal_state_weights", arr(k.terminal_state_weights)},
-            {"input_weights", arr(k.input_weights)}, {"dummy_weights", arr(k.dummy_weights)},
-            {"state_reference", arr(k.state_reference)}, {"quaternion_reference", arr(k.quaternion_reference)},
-            {"input_reference", arr(k.input_reference)}};
+  json j = json::object();
+  write_fields(j, k, fields::kCost);
+  write_fields(j, k, fields::kTerminalCost);
   if (k.yaw_rate.enabled) {
     j["yaw_rate_reference"] = {{"t_mid", k.yaw_rate.t_mid}};
     if (k.yaw_rate.from_equilibrium) j["yaw_rate_reference"]["w3bar"] = "equilibrium";
@@ -404,8 +385,8 @@ json resolved_json(const Scenario& s) {
     j["sensors"] = {{"position", ch(n.position)},
                     {"velocity", {{"source", name_of(sim::kVelocitySourceNames, n.velocity)},
                                   {"noise_std", n.velocity_noise_std}}},
-                    {"attitude", ch(n.attitude)}, {"body_rates", ch(n.body_rates)},
-                    {"delay", n.delay}, {"seed", n.seed}};
+                    {"attitude", ch(n.attitude)}, {"body_rates", ch(n.body_rates)}};
+    write_fields(j["sensors"], n, fields::kSensors);
   } else {
     j["sensors"] = nullptr;
   }

@@ -75,6 +75,29 @@ inline const FieldList<sim::SensorChannel, 2> kSensorChannel{{
     field<&sim::SensorChannel::noise_std>("noise_std", Range::non_negative, 0, 0, "white noise per component"),
 }};
 
+/// /cost and /nominal_controller/cost: the weights of (21) and the references, beside
+/// yaw_rate_reference. The defaults depend on the failure case (Tables 1-3); they are filled in
+/// before the list is read. terminal_state_weights defaults to the stage weights: it is read
+/// after them (kTerminalCost).
+inline const FieldList<CostSection, 6> kCost{{
+    field<&CostSection::state_weights>("state_weights", Range::non_negative, 0, 0, "s1..s13 of (21), Table 2"),
+    field<&CostSection::input_weights>("input_weights", Range::non_negative, 0, 0, "r_i of (21), Table 3"),
+    field<&CostSection::dummy_weights>("dummy_weights", Range::non_negative, 0, 0, "r'_i of the dummy penalty, Table 3"),
+    field<&CostSection::state_reference>("state_reference", Range::any, 0, 0, "x_ref of position, velocity, body rates"),
+    field<&CostSection::quaternion_reference>("quaternion_reference", Range::any, 0, 0, "q_ref, a unit quaternion"),
+    field<&CostSection::input_reference>("input_reference", Range::any, 0, 0, "u_ref, Table 1 [N]"),
+}};
+inline const FieldList<CostSection, 1> kTerminalCost{{
+    field<&CostSection::terminal_state_weights>("terminal_state_weights", Range::non_negative, 0, 0,
+                                                "terminal weights of (21); default: the stage weights"),
+}};
+
+/// /sensors (Sec. 5.1), beside the channels and velocity.
+inline const FieldList<sim::SensorSettings, 2> kSensors{{
+    field<&sim::SensorSettings::delay>("delay", Range::non_negative, 0, 0, "measurement delay [s]"),
+    field<&sim::SensorSettings::seed>("seed", Range::integer, 0, 9007199254740991L, "noise seed (at most 2^53 - 1)"),
+}};
+
 /// /output.
 inline const FieldList<OutputSection, 2> kOutput{{
     field<&OutputSection::trace>("trace", Range::any, 0, 0, "write trace.csv"),

@@ -97,6 +97,27 @@ struct SignalCase {
 
 class KilledMidRun : public ::testing::TestWithParam<SignalCase> {};
 
+/// Starts the real hexmpc binary with `args`, its stdout and stderr into the two files; the pid.
+pid_t spawn_hexmpc(const std::vector<std::string>& args, const std::string& log_out, const std::string& log_err) {
+  std::vector<std::string> argv_s{"hexmpc"};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const std::string binary = HEXMPC_BINARY;
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int o = ::open(log_out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int e = ::open(log_err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (o < 0 || e < 0) ::_exit(126);
+    ::dup2(o, 1);
+    ::dup2(e, 2);
+    ::execv(binary.c_str(), argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
 // The real binary (not the in-process runner: the signal must reach a process of its own), on the
 // recommended case 1 (20 s of C/GMRES at 1 ms): once the trace's temporary file has rows, the
 // signal; the run stops after the current sample and writes what it has.
@@ -104,19 +125,10 @@ TEST_P(KilledMidRun, ExitsWithItsCodeAndKeepsACompleteTrace) {
   const SignalCase& c = GetParam();
   const auto dir = scratch_dir();
   const auto out = dir / "out";
-  const std::string binary = HEXMPC_BINARY, config = source_path("configs/recommended/case1.json").string();
-  const std::string out_s = out.string(), log_out = (dir / "stdout").string(), log_err = (dir / "stderr").string();
-  const pid_t pid = ::fork();
+  const std::string log_out = (dir / "stdout").string(), log_err = (dir / "stderr").string();
+  const pid_t pid =
+      spawn_hexmpc({"run", source_path("configs/recommended/case1.json").string(), "--out", out.string()}, log_out, log_err);
   ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const int o = ::open(log_out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int e = ::open(log_err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (o < 0 || e < 0) ::_exit(126);
-    ::dup2(o, 1);
-    ::dup2(e, 2);
-    ::execl(binary.c_str(), "hexmpc", "run", config.c_str(), "--out", out_s.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
   // Wait for rows in the temporary trace (.trace.csv.<pid>.tmp): the closed loop is running.
   bool running = false;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
@@ -171,20 +183,9 @@ TEST_P(KilledMidSweep, ExitsWithItsCodeAndKeepsWholeRows) {
   const auto out = dir / "out", spec = dir / "sweep.json";
   write_file(spec, "{\"base\": \"" + source_path("configs/recommended/case1.json").string() +
                        "\", \"grid\": [{\"pointer\": \"/simulation/duration\", \"values\": [0.2, 60, 61]}]}");
-  const std::string binary = HEXMPC_BINARY, spec_s = spec.string(), out_s = out.string();
   const std::string log_out = (dir / "stdout").string(), log_err = (dir / "stderr").string();
-  const pid_t pid = ::fork();
+  const pid_t pid = spawn_hexmpc({"sweep", spec.string(), "--out", out.string(), "--jobs", "1"}, log_out, log_err);
   ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const int o = ::open(log_out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int e = ::open(log_err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (o < 0 || e < 0) ::_exit(126);
-    ::dup2(o, 1);
-    ::dup2(e, 2);
-    ::execl(binary.c_str(), "hexmpc", "sweep", spec_s.c_str(), "--out", out_s.c_str(), "--jobs", "1",
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
   // Wait for the first run's row: the second run is then under way.
   const auto results = out / "results.csv";
   bool first_done = false;

@@ -13,15 +13,6 @@
 namespace hexmpc::test {
 namespace {
 
-std::vector<std::filesystem::path> shipped_scenarios() {
-  std::vector<std::filesystem::path> out;
-  for (const auto& e : std::filesystem::recursive_directory_iterator(source_path("configs"))) {
-    if (e.path().extension() == ".json" && e.path().parent_path().filename() != "sweeps") out.push_back(e.path());
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
 TEST(CrossField, EveryShippedScenarioLoadsWithoutWarnings) {
   const auto files = shipped_scenarios();
   ASSERT_GE(files.size(), 17u);

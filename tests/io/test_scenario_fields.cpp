@@ -30,6 +30,9 @@ TEST(ScenarioFields, EveryFieldIsInTheConfigsReadme) {
   expect_documented(readme, "/sensors/position", io::fields::kSensorChannel);
   expect_documented(readme, "/sensors/attitude", io::fields::kSensorChannel);
   expect_documented(readme, "/output", io::fields::kOutput);
+  expect_documented(readme, "/cost", io::fields::kCost);
+  expect_documented(readme, "/cost", io::fields::kTerminalCost);
+  expect_documented(readme, "/sensors", io::fields::kSensors);
 }
 
 TEST(ScenarioFields, AbsentKeysKeepTheDefaultsAndWrittenValuesReadBack) {

@@ -12,15 +12,6 @@
 namespace hexmpc::test {
 namespace {
 
-std::vector<std::filesystem::path> shipped_scenarios() {
-  std::vector<std::filesystem::path> out;
-  for (const auto& e : std::filesystem::recursive_directory_iterator(source_path("configs"))) {
-    if (e.path().extension() == ".json" && e.path().parent_path().filename() != "sweeps") out.push_back(e.path());
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
 io::Scenario read_back(const io::Scenario& s) {
   return io::parse_scenario(s.resolved, s.source, std::filesystem::path(s.source).parent_path(), io::ReadForm::resolved);
 }

@@ -2,6 +2,7 @@
 // Runs the hexmpc command line in-process and gives a fresh scratch directory per test.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -63,5 +64,15 @@ inline std::vector<std::vector<std::string>> read_csv_cells(const std::filesyste
 }
 
 inline std::filesystem::path source_path(const std::string& rel) { return std::filesystem::path(HEXMPC_SOURCE_DIR) / rel; }
+
+/// Every scenario file shipped in configs/ (not the sweep files), sorted.
+inline std::vector<std::filesystem::path> shipped_scenarios() {
+  std::vector<std::filesystem::path> out;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(source_path("configs"))) {
+    if (e.path().extension() == ".json" && e.path().parent_path().filename() != "sweeps") out.push_back(e.path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
 
 }  // namespace hexmpc::test
