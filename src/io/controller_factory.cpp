@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "equilibrium/dynamic_equilibrium.hpp"
 #include "io/errors.hpp"
 #include "model/errors.hpp"
 #include "sim/cgmres_controller.hpp"
@@ -23,15 +22,18 @@ V to_vector(const std::array<double, N>& a) {
   return v;
 }
 
-// Eq. (22) for a controller with the reference `in`, designed for `rotors` stopped.
-ResolvedYawRate resolve(const Scenario& s, const YawRateReference& in, const model::RotorFailure& rotors) {
+// Eq. (22) for a controller with the reference `in`, designed for `rotors` stopped; `solution` is
+// their Appendix B solution when already solved (needed only for "equilibrium").
+ResolvedYawRate resolve(const Scenario& s, const YawRateReference& in, const model::RotorFailure& rotors,
+                        const equilibrium::Result* solution) {
   ResolvedYawRate y;
   y.enabled = in.enabled;
   y.w3bar = in.w3bar;
   y.t_mid = in.t_mid;
   if (!in.enabled || !in.from_equilibrium) return y;
-  const model::Airframe airframe(s.airframe);
-  const auto eq = equilibrium::solve_dynamic_equilibrium(airframe, rotors, equilibrium::Settings{});
+  const equilibrium::Result eq =
+      solution ? *solution
+               : equilibrium::solve_dynamic_equilibrium(model::Airframe(s.airframe), rotors, equilibrium::Settings{});
   y.equilibrium = {{"status", equilibrium::to_string(eq.status)}, {"message", eq.message}};
   if (eq.status != equilibrium::Status::found) {
     throw InputError(s.source, "/cost/yaw_rate_reference/w3bar",
@@ -86,19 +88,26 @@ std::unique_ptr<sim::Controller> make_cgmres(const Scenario& s, const CostSectio
 
 }  // namespace
 
-ResolvedYawRate resolve_yaw_rate(const Scenario& s) { return resolve(s, s.cost.yaw_rate, s.failure.rotors); }
+std::optional<equilibrium::Result> failure_equilibrium(const Scenario& s) {
+  if (s.failure.rotors.working_count() == kRotorCount) return std::nullopt;
+  return equilibrium::solve_dynamic_equilibrium(model::Airframe(s.airframe), s.failure.rotors, equilibrium::Settings{});
+}
 
-std::vector<std::string> feasibility_warnings(const Scenario& s) {
+ResolvedYawRate resolve_yaw_rate(const Scenario& s, const std::optional<equilibrium::Result>& eq) {
+  return resolve(s, s.cost.yaw_rate, s.failure.rotors, eq ? &*eq : nullptr);
+}
+
+std::vector<std::string> feasibility_warnings(const Scenario& s, const std::optional<equilibrium::Result>& eq) {
   std::vector<std::string> out;
-  if (s.failure.rotors.working_count() == kRotorCount) return out;  // a level hover always exists
-  const auto eq = equilibrium::solve_dynamic_equilibrium(model::Airframe(s.airframe), s.failure.rotors);
-  if (eq.status == equilibrium::Status::no_equilibrium_within_bounds) {
+  if (eq && eq->status == equilibrium::Status::no_equilibrium_within_bounds) {
     out.push_back("/failure/stopped_rotors: no hover within the thrust bounds for stopped rotors " +
-                  s.failure.rotors.describe() + " (Appendix B search: " + eq.message +
+                  s.failure.rotors.describe() + " (Appendix B search: " + eq->message +
                   "); the run can show how the vehicle falls, not a recovery");
   }
   return out;
 }
+
+std::vector<std::string> feasibility_warnings(const Scenario& s) { return feasibility_warnings(s, failure_equilibrium(s)); }
 
 std::unique_ptr<sim::Controller> make_controller(const Scenario& s, const ResolvedYawRate& yaw) {
   const auto& c = s.controller;
@@ -111,7 +120,7 @@ std::unique_ptr<sim::Controller> make_controller(const Scenario& s, const Resolv
   // Sec. 5: the six-rotor controller flies first (NO: throughout; FTO: until the switch).
   const CostSection& n = *s.nominal_cost;
   // (The parser refuses "equilibrium" here: a six-rotor vehicle hovers without spinning.)
-  const ResolvedYawRate nominal_yaw = resolve(s, n.yaw_rate, model::RotorFailure{});
+  const ResolvedYawRate nominal_yaw = resolve(s, n.yaw_rate, model::RotorFailure{}, nullptr);
   auto nominal = make_cgmres(s, n, model::RotorFailure{}, nominal_yaw, "/nominal_controller", alpha);
   if (!s.controller_switch.enabled) return nominal;
   // The controller switched to starts as at t = 0 (Algorithm 1, step 1), its horizon (16)

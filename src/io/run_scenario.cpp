@@ -22,8 +22,9 @@ RunReport run_scenario(const Scenario& s, const RunOptions& opt) {
   }
 
   const model::Airframe airframe(s.airframe);
-  rep.warnings = feasibility_warnings(s);
-  const ResolvedYawRate yaw = resolve_yaw_rate(s);
+  const auto eq = failure_equilibrium(s);  // one Appendix B solve for the warnings and Eq. (22)
+  rep.warnings = feasibility_warnings(s, eq);
+  const ResolvedYawRate yaw = resolve_yaw_rate(s, eq);
   auto controller = make_controller(s, yaw);
   sim::Actuators actuators(s.failure.rotors, s.airframe.u_min, s.airframe.u_max, s.failure.stopped_thrust,
                            s.recovery.t_settle, s.failure.time);
@@ -42,7 +43,7 @@ RunReport run_scenario(const Scenario& s, const RunOptions& opt) {
   const json recovery = judge_recovery(s, rep.record, recovered);
   rep.status = verdict(s, rep.record, recovered);
   rep.update_us = update_times(*controller);
-  json j = run_summary({s, rep.record, *controller, yaw, rep.status, recovery, wall, rep.warnings});
+  json j = run_summary({s, rep.record, *controller, yaw, rep.status, recovery, wall, rep.warnings, rep.update_us});
   if (write_trace) {
     trace->commit();
     j["trace"] = {{"file", rep.trace_file.filename().string()}, {"rows", trace->rows_written()},

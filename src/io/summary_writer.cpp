@@ -181,7 +181,7 @@ json run_summary(const RunFacts& f) {
   j["integrator"] = {{"steps", r.plant_steps}, {"reinitialisations", r.plant_reinits}};
   j["timing"] = {{"wall_s", f.wall_s}};
   j["controller"] = controller_json(f.controller, f.yaw);
-  if (const auto us = update_times(f.controller); !us.empty()) j["timing"]["update_us"] = timing_statistics(us);
+  if (!f.update_us.empty()) j["timing"]["update_us"] = timing_statistics(f.update_us);
   if (has_in_flight_failure(s)) j["events"] = events_json(f);
   j["scenario"] = s.resolved;
   j["scenario_file"] = s.source;

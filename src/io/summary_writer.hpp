@@ -31,6 +31,7 @@ struct RunFacts {
   const nlohmann::json& recovery;  // judge_recovery()
   double wall_s;
   const std::vector<std::string>& warnings;
+  const std::vector<double>& update_us;  // update_times(controller)
 };
 
 /// Every per-update time of the controller's C/GMRES phases, in flight order [us].
