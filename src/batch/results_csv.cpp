@@ -52,6 +52,14 @@ const std::vector<Metric>& metrics() {
       {"max_opt_error", "/controller/max_opt_error"},
       {"max_opt_error_t", "/controller/max_opt_error_t"},
       {"plant_steps", "/integrator/steps"},
+      // The residual safeguard, or the converged reference's solves: empty when neither ran.
+      {"safeguard_samples", "/controller/safeguard/samples"},
+      {"safeguard_steps", "/controller/safeguard/steps"},
+      {"safeguard_max_final_opt_error", "/controller/safeguard/max_final_opt_error"},
+      {"step_limited_updates", "/controller/step_limit/limited_updates"},
+      {"solve_not_converged", "/controller/solve/not_converged"},
+      {"solve_max_steps", "/controller/solve/max_steps"},
+      {"solve_max_final_opt_error", "/controller/solve/max_final_opt_error"},
       // In-flight failures (Sec. 5): empty for failures from t = 0.
       {"lost_control", "/events/after_failure/lost_control"},
       {"lost_control_by", "/events/after_failure/lost_control_by"},

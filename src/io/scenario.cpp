@@ -214,6 +214,11 @@ ControllerSection read_controller(ObjectReader r, const model::AirframeParameter
     read_fields(r, v, fields::kSolver);
     const long dim = 3L * v.N * f.rotors.working_count();
     if (v.kmax > dim) r.fail("kmax", "expected kmax <= dim U = " + std::to_string(dim) + ", got " + std::to_string(v.kmax));
+    if (v.correction_kmax > dim) {
+      r.fail("correction_kmax", "expected correction_kmax <= dim U = " + std::to_string(dim) + ", got " +
+                                    std::to_string(v.correction_kmax));
+    }
+    v.method = r.named("method", v.method, solver::kMethodNames);
     g.bounds = r.named("bounds", g.bounds, sim::BoundPolicies::names);
     read_fields(r, g.bound_settings, fields::kBoundSettings);
     v.preconditioner = r.named("preconditioner", v.preconditioner, solver::kPreconditionerNames);
@@ -357,7 +362,8 @@ json resolved_json(const Scenario& s) {
     write_fields(j["controller"], g.bound_settings, fields::kBoundSettings);
     j["controller"].update({{"model", name_of(sim::AttitudeModels::names, g.model)},
                             {"bounds", name_of(sim::BoundPolicies::names, g.bounds)},
-                            {"preconditioner", name_of(solver::kPreconditionerNames, g.solver.preconditioner)}});
+                            {"preconditioner", name_of(solver::kPreconditionerNames, g.solver.preconditioner)},
+                            {"method", name_of(solver::kMethodNames, g.solver.method)}});
   }
   j["cost"] = cost_json(s.cost);
   if (s.nominal_cost) j["nominal_controller"] = {{"cost", cost_json(*s.nominal_cost)}};

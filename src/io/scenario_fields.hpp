@@ -23,7 +23,7 @@ inline const FieldList<AirframeParameters, 7> kAirframe{{
 
 /// /controller with type cgmres: the solver's settings (Table 5), beside model, bounds,
 /// fb_smoothing and preconditioner.
-inline const FieldList<solver::SolverSettings, 9> kSolver{{
+inline const FieldList<solver::SolverSettings, 15> kSolver{{
     field<&solver::SolverSettings::N>("N", Range::integer, 1, 100000, "grid points on the horizon"),
     field<&solver::SolverSettings::Tf>("T_f", Range::positive, 0, 0, "final horizon length of (16) [s]"),
     field<&solver::SolverSettings::alpha>("alpha", Range::positive, 0, 0, "horizon growth rate of (16) [1/s]"),
@@ -33,6 +33,12 @@ inline const FieldList<solver::SolverSettings, 9> kSolver{{
     field<&solver::SolverSettings::newton_tolerance>("newton_tolerance", Range::positive, 0, 0, "||(17)|| of the start-up"),
     field<&solver::SolverSettings::newton_max_iterations>("newton_max_iterations", Range::integer, 1, 100000, "start-up iterations"),
     field<&solver::SolverSettings::residual_limit>("residual_limit", Range::positive, 0, 0, "||F|| above this ends the run as diverged"),
+    field<&solver::SolverSettings::correction_kmax>("correction_kmax", Range::integer, 1, 1000000, "GMRES iterations per Newton-GMRES correction"),
+    field<&solver::SolverSettings::solve_tolerance>("solve_tolerance", Range::positive, 0, 0, "method converged: ||F|| reached per sample"),
+    field<&solver::SolverSettings::solve_max_iterations>("solve_max_iterations", Range::integer, 1, 100000, "method converged: Newton steps per sample"),
+    field<&solver::SolverSettings::safeguard_threshold>("safeguard_threshold", Range::positive, 0, 0, "||F|| above which the safeguard corrects"),
+    field<&solver::SolverSettings::safeguard_corrections>("safeguard_corrections", Range::integer, 0, 100000, "Newton-GMRES corrections per update when it fires (0: off)"),
+    field<&solver::SolverSettings::step_limit>("step_limit", Range::non_negative, 0, 0, "largest |dt U_dot| entry per update (0: off)"),
 }};
 
 /// /controller with type cgmres: the bound policies' settings (ocp::BoundSettings), beside bounds.

@@ -35,6 +35,24 @@ json cgmres_json(const sim::CgmresReport& c) {
   g["updates"] = c.updates;
   g["max_opt_error"] = c.max_optimality_error;
   g["max_opt_error_t"] = c.max_optimality_error_t;
+  g["method"] = name_of(solver::kMethodNames, c.method);
+  if (c.step_limit > 0.0) g["step_limit"] = {{"limit", c.step_limit}, {"limited_updates", c.step_limited}};
+  if (c.method == solver::Method::converged || c.safeguard_corrections > 0) {
+    const sim::CorrectionStats& k = c.corrections;
+    json n = {{"samples", k.samples}, {"steps", k.steps}, {"gmres_iterations", k.gmres_iterations},
+              {"max_steps", k.max_steps}, {"not_converged", k.not_converged},
+              {"max_final_opt_error", k.max_final_norm}, {"max_final_opt_error_t", k.max_final_norm_t},
+              {"first_t", k.samples > 0 ? json(k.first_t) : json(nullptr)},
+              {"last_t", k.samples > 0 ? json(k.last_t) : json(nullptr)}};
+    if (c.method == solver::Method::converged) {
+      n["tolerance"] = c.solve_tolerance;
+      g["solve"] = n;
+    } else {
+      n["threshold"] = c.safeguard_threshold;
+      n["max_corrections"] = c.safeguard_corrections;
+      g["safeguard"] = n;
+    }
+  }
   return g;
 }
 

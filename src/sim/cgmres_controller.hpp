@@ -2,7 +2,10 @@
 // The C/GMRES controller of Algorithm 1 behind the Controller seam, for either attitude model.
 // At the first sample it solves (17) (step 1); at every sample it applies u(t) = u_0(t) (step 2)
 // and advances U to t + dt from the measured state (steps 3-4). Only update() is timed.
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <string>
 #include <memory>
 #include <sstream>
 #include <vector>
@@ -12,6 +15,32 @@
 #include "solver/cgmres_solver.hpp"
 
 namespace hexmpc::sim {
+
+/// Newton-GMRES corrections over a run (the residual safeguard, or the converged reference's
+/// solves): how often, how many steps, and the residual they left.
+struct CorrectionStats {
+  long samples = 0;            // samples at which corrections ran
+  long steps = 0;              // Newton steps accepted, over the run
+  long gmres_iterations = 0;   // over the run
+  long not_converged = 0;      // samples that ended above the tolerance (the safeguard's: its threshold)
+  int max_steps = 0;           // the most steps at one sample
+  double max_final_norm = 0.0;  // the largest ||F||_2 left after them, and when
+  double max_final_norm_t = 0.0;
+  double first_t = -1.0, last_t = -1.0;  // the first and last sample with corrections [s]
+  void add(double t, const solver::CorrectionResult& c) {
+    ++samples;
+    steps += c.steps;
+    gmres_iterations += c.gmres_iterations;
+    if (!c.converged) ++not_converged;
+    max_steps = std::max(max_steps, c.steps);
+    if (c.final_norm > max_final_norm || !std::isfinite(c.final_norm)) {
+      max_final_norm = c.final_norm;
+      max_final_norm_t = t;
+    }
+    if (first_t < 0.0) first_t = t;
+    last_t = t;
+  }
+};
 
 /// Figures a C/GMRES run reports in its summary.
 struct CgmresReport {
@@ -25,6 +54,13 @@ struct CgmresReport {
   double max_optimality_error = 0.0;
   double max_optimality_error_t = 0.0;
   std::vector<double> update_us;  // one per update, steady clock, reserved up front
+  solver::Method method = solver::Method::continuation;
+  int safeguard_corrections = 0;   // 0: the safeguard is off
+  double safeguard_threshold = 0.0;
+  double solve_tolerance = 0.0;    // the converged reference's
+  CorrectionStats corrections;     // the safeguard's or the converged reference's
+  double step_limit = 0.0;         // 0: off
+  long step_limited = 0;           // updates whose step was scaled down to step_limit
 };
 
 namespace detail {
@@ -39,19 +75,32 @@ class CgmresControllerBase : public Controller {
  public:
   const CgmresReport& report() const { return report_; }
   std::vector<ControllerPhase> phases() const override { return {{name(), &report_, 0.0, std::nullopt}}; }
+  /// With corrections (the safeguard or the converged reference), two more: the Newton steps at
+  /// this sample and ||F||_2 after them (opt_error is before them).
   std::vector<std::string> extra_columns() const override {
-    return {"u1_dummy", "u2_dummy", "u3_dummy", "u4_dummy", "u5_dummy", "u6_dummy", "opt_error", "update_us"};
+    std::vector<std::string> c{"u1_dummy", "u2_dummy", "u3_dummy", "u4_dummy", "u5_dummy", "u6_dummy",
+                               "opt_error", "update_us"};
+    if (with_corrections()) c.insert(c.end(), {"newton_steps", "corrected_opt_error"});
+    return c;
   }
   void extra_values(double* out) const override {
     for (int i = 0; i < kRotorCount; ++i) out[i] = last_dummy_[i];
     out[6] = last_opt_error_;
     out[7] = last_update_us_;
+    if (with_corrections()) {
+      out[8] = last_newton_steps_;
+      out[9] = last_corrected_opt_error_;
+    }
   }
 
  protected:
+  bool with_corrections() const {
+    return report_.method == solver::Method::converged || report_.safeguard_corrections > 0;
+  }
   CgmresReport report_;
   Thrusts last_dummy_ = Thrusts::Zero();
   double last_opt_error_ = 0.0, last_update_us_ = 0.0;
+  double last_newton_steps_ = 0.0, last_corrected_opt_error_ = 0.0;
 };
 
 template <class Model, class Bounds = ocp::DummyInputBounds>
@@ -72,6 +121,11 @@ class CgmresController final : public CgmresControllerBase {
     report_.decision_dimension = solver_.decision_dimension();
     report_.working_rotors = problem_.working_count();
     report_.update_us.reserve(static_cast<std::size_t>(std::max(0L, expected_updates)));
+    report_.method = settings.method;
+    report_.safeguard_corrections = settings.safeguard_corrections;
+    report_.safeguard_threshold = settings.safeguard_threshold;
+    report_.solve_tolerance = settings.solve_tolerance;
+    report_.step_limit = settings.step_limit;
   }
 
   std::string name() const override { return "cgmres-" + std::string(Model::name); }
@@ -93,11 +147,30 @@ class CgmresController final : public CgmresControllerBase {
                                                         std::string(solver::to_string(report_.initial.status)));
       }
     }
+    const auto t0 = std::chrono::steady_clock::now();
+    const solver::SolverSettings& settings = solver_.settings();
+    if (settings.method == solver::Method::converged) {
+      // The converged reference: F(U, x(t), t) = 0 to the tolerance first, and its u_0 at once.
+      const solver::CorrectionResult c = solver_.correct(t, x, settings.solve_max_iterations, settings.solve_tolerance);
+      report_.corrections.add(t, c);
+      last_newton_steps_ = c.steps;
+      last_corrected_opt_error_ = c.final_norm;
+      if (!std::isfinite(c.final_norm)) {
+        return fail(out, t, solver::UpdateStatus::non_finite,
+                    "converged reference at t = " + std::to_string(t) + ": ||F|| is not finite after " +
+                        std::to_string(c.steps) + " Newton steps");
+      }
+    }
     out.thrusts = solver_.control();  // u(t) = u_0(t), step 2
     last_dummy_ = solver_.dummy_inputs();
-    const auto t0 = std::chrono::steady_clock::now();
     const solver::UpdateResult r = solver_.update(t, x);  // U(t + dt), steps 3-4
     last_update_us_ = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    if (settings.method == solver::Method::continuation) {
+      last_newton_steps_ = r.safeguard_fired ? r.correction.steps : 0;
+      last_corrected_opt_error_ = r.safeguard_fired ? r.correction.final_norm : r.optimality_error;
+      if (r.safeguard_fired) report_.corrections.add(t, r.correction);
+    }
+    if (r.step_limited) ++report_.step_limited;
     report_.update_us.push_back(last_update_us_);
     ++report_.updates;
     last_opt_error_ = r.optimality_error;

@@ -14,6 +14,7 @@
 // applications of M^-1 besides. All buffers are allocated in the constructor; update() does not
 // allocate.
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "model/types.hpp"
@@ -53,6 +54,13 @@ class CgmresSolver {
         parameters_(settings.N + 1),
         parameters_shifted_(settings.N + 1),
         gmres_(dim_, settings.kmax, settings.preconditioner == Preconditioner::stage_block),
+        corrections_enabled_(settings.method == Method::converged || settings.safeguard_corrections > 0),
+        step_(corrections_enabled_ ? dim_ : 0),
+        U_line_(corrections_enabled_ ? dim_ : 0),
+        F_line_(corrections_enabled_ ? dim_ : 0),
+        minus_F_(corrections_enabled_ ? dim_ : 0),
+        correction_gmres_(corrections_enabled_ ? dim_ : 1, corrections_enabled_ ? settings.correction_kmax : 1,
+                          corrections_enabled_ && settings.preconditioner == Preconditioner::stage_block),
         preconditioner_(settings.preconditioner == Preconditioner::stage_block ? settings.N : 0,
                         problem.working_count()) {}
 
@@ -97,6 +105,13 @@ class CgmresSolver {
       result.status = UpdateStatus::residual_limit;
       return result;
     }
+    if (settings_.safeguard_corrections > 0 && opt_error_ > settings_.safeguard_threshold) {
+      // The residual safeguard: damped Newton-GMRES on F(U, x, t) = 0 before the continuation
+      // step, which then starts from the corrected U (and F_ = F(U, x, t) of it).
+      result.safeguard_fired = true;
+      result.correction = correct_at(t, x, settings_.safeguard_corrections, settings_.safeguard_threshold);
+      if (!std::isfinite(result.correction.final_norm)) return locate_non_finite(result);
+    }
     const double h = settings_.fd_step;
     State x_dot;
     if (problem_.dynamics(x, U_.head(m_), x_dot) != ModelStatus::ok) {
@@ -139,9 +154,36 @@ class CgmresSolver {
       U_dot_.setZero();
       return non_finite(result, NonFiniteSource::update_direction, -1);
     }
-    U_ += settings_.dt * U_dot_;  // U(t + dt) = U(t) + U_dot dt
+    double step_scale = settings_.dt;
+    if (settings_.step_limit > 0.0) {
+      const double largest = settings_.dt * U_dot_.lpNorm<Eigen::Infinity>();
+      if (largest > settings_.step_limit) {
+        step_scale *= settings_.step_limit / largest;
+        result.step_limited = true;
+      }
+    }
+    U_ += step_scale * U_dot_;  // U(t + dt) = U(t) + U_dot dt
     return result;
   }
+
+  /// Damped Newton-GMRES on F(U, x, t) = 0 at the fixed (x, t), from the current U: at most
+  /// max_steps steps, stopping once ||F||_2 <= tolerance. Each step solves (dF/dU) dU = -F by
+  /// correction_kmax GMRES iterations with forward-difference products about U (h = fd_step) and
+  /// the solver's preconditioner, then halves the step until ||F|| falls (Armijo, at most 10
+  /// halvings); a step that does not make ||F|| fall is not taken and ends the corrections. U_dot
+  /// is kept (the next continuation update starts GMRES from it). Needs corrections_enabled().
+  CorrectionResult correct(double t, const State& x, int max_steps, double tolerance) {
+    fill_parameters(t, parameters_);
+    CorrectionResult r;
+    if (optimality_residual(t, x, U_, parameters_, F_) != ModelStatus::ok) {
+      r.initial_norm = r.final_norm = std::numeric_limits<double>::quiet_NaN();
+      return r;
+    }
+    return correct_at(t, x, max_steps, tolerance);
+  }
+
+  /// Whether correct() may be called: the converged method, or the safeguard on.
+  bool corrections_enabled() const { return corrections_enabled_; }
 
   /// u(t) = u_0(t), Algorithm 1 step 2: the six thrusts, stopped rotors 0.
   Thrusts control() const { return problem_.layout().thrusts(U_.head(m_)); }
@@ -176,6 +218,57 @@ class CgmresSolver {
   }
 
  private:
+  /// correct() once parameters_ hold p(t + i dtau) and F_ = F(U_, x, t).
+  CorrectionResult correct_at(double t, const State& x, int max_steps, double tolerance) {
+    CorrectionResult r;
+    double norm = r.initial_norm = F_.norm();
+    const double h = settings_.fd_step, inv_h = 1.0 / h;
+    const bool preconditioned = settings_.preconditioner == Preconditioner::stage_block;
+    while (std::isfinite(norm) && norm > tolerance && r.steps < max_steps) {
+      ModelStatus status = ModelStatus::ok;
+      auto product = [&](const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Ref<Eigen::VectorXd> out) {
+        U_trial_ = U_ + h * v;
+        if (optimality_residual(t, x, U_trial_, parameters_, out) != ModelStatus::ok) status = ModelStatus::singular;
+        out = (out - F_) * inv_h;
+      };
+      step_.setZero();
+      minus_F_ = -F_;
+      GmresResult g;
+      if (preconditioned) {
+        preconditioner_.factor(problem_, U_);
+        auto apply_inverse = [&](const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Ref<Eigen::VectorXd> out) {
+          preconditioner_.apply_inverse(v, out);
+        };
+        g = correction_gmres_.solve_right_preconditioned_from_residual(product, apply_inverse, minus_F_, step_);
+      } else {
+        g = correction_gmres_.solve_from_residual(product, minus_F_, step_);
+      }
+      r.gmres_iterations += g.iterations;
+      if (status != ModelStatus::ok || !step_.allFinite()) break;
+      double a = 1.0, trial_norm = norm;
+      bool accepted = false;
+      for (int halving = 0; halving <= 10; ++halving, a *= 0.5) {
+        U_line_ = U_ + a * step_;
+        if (optimality_residual(t, x, U_line_, parameters_, F_line_) != ModelStatus::ok) continue;
+        trial_norm = F_line_.norm();
+        if (trial_norm < (1.0 - 1e-4 * a) * norm) {
+          accepted = true;
+          break;
+        }
+      }
+      if (!accepted) break;
+      U_.swap(U_line_);
+      F_.swap(F_line_);
+      norm = trial_norm;
+      ++r.steps;
+    }
+    // F_ = F(U_, x, t) throughout: only accepted steps replace it (the sweeps' x_i, lambda_i may
+    // be those of a rejected trial).
+    r.final_norm = norm;
+    r.converged = norm <= tolerance;
+    return r;
+  }
+
   /// p_i = p(t + i dtau), dtau = T(t) / N.
   void fill_parameters(double t, std::vector<typename Problem::Parameter>& out) const {
     const double dtau = horizon_length(t) / settings_.N;
@@ -243,6 +336,9 @@ class CgmresSolver {
   std::vector<typename Problem::StageTerms> terms_;  // from the forward sweep, for the backward one
   std::vector<typename Problem::Parameter> parameters_, parameters_shifted_;
   MatrixFreeGmres gmres_;
+  bool corrections_enabled_;
+  Eigen::VectorXd step_, U_line_, F_line_, minus_F_;  // Newton-GMRES corrections (correct())
+  MatrixFreeGmres correction_gmres_;
   StageBlockPreconditioner preconditioner_;  // sized for N stages with stage_block, else empty
 };
 

@@ -28,6 +28,21 @@ void validate(const SolverSettings& s, int decision_dimension) {
   if (s.newton_max_iterations < 1) {
     throw ParameterError("/newton_max_iterations", "newton_max_iterations must be at least 1");
   }
+  require_positive(s.solve_tolerance, "solve_tolerance");
+  require_positive(s.safeguard_threshold, "safeguard_threshold");
+  if (!std::isfinite(s.step_limit) || s.step_limit < 0.0) {
+    throw ParameterError("/step_limit", "step_limit must be finite and >= 0 (0: off)");
+  }
+  if (s.solve_max_iterations < 1) {
+    throw ParameterError("/solve_max_iterations", "solve_max_iterations must be at least 1");
+  }
+  if (s.safeguard_corrections < 0) {
+    throw ParameterError("/safeguard_corrections", "safeguard_corrections must be at least 0");
+  }
+  if (s.correction_kmax < 1 || s.correction_kmax > decision_dimension) {
+    throw ParameterError("/correction_kmax",
+                         "correction_kmax must be between 1 and dim U = " + std::to_string(decision_dimension));
+  }
   if (s.kmax < 1 || s.kmax > decision_dimension) {
     throw ParameterError("/kmax", "kmax must be between 1 and dim U = " + std::to_string(decision_dimension));
   }

@@ -15,6 +15,16 @@ enum class Preconditioner { none, stage_block };
 inline constexpr NameTable<Preconditioner, 2> kPreconditionerNames{
     {{Preconditioner::none, "none"}, {Preconditioner::stage_block, "stage_block"}}};
 
+/// What the controller does at each sample (/controller/method).
+///  - continuation: C/GMRES (Algorithm 1), real time: one continuation update (15) per sample.
+///  - converged: the converged reference, not real time. At each sample it solves
+///    F(U, x(t), t) = 0 by damped Newton-GMRES (CgmresSolver::correct) to solve_tolerance, applies
+///    u_0 of that U at once, then takes the continuation update as the next sample's predictor.
+///    It shows what this OCP (horizon, weights, bounds) recovers, whatever the solver's speed.
+enum class Method { continuation, converged };
+inline constexpr NameTable<Method, 2> kMethodNames{
+    {{Method::continuation, "continuation"}, {Method::converged, "converged"}}};
+
 struct SolverSettings {
   int N = 50;              // grid points on the horizon (Table 5)
   double Tf = 1.0;         // final horizon length T_f of (16) [s]
@@ -29,11 +39,30 @@ struct SolverSettings {
   /// tracks the optimum keeps ||F|| far below 1; 1e3 marks a run that has certainly left it.
   double residual_limit = 1e3;
   Preconditioner preconditioner = Preconditioner::none;
+  Method method = Method::continuation;
+  /// GMRES iterations of one Newton-GMRES correction (CgmresSolver::correct), which the converged
+  /// reference and the residual safeguard share.
+  int correction_kmax = 30;
+  /// The converged reference: Newton-GMRES steps per sample until ||F||_2 <= solve_tolerance, at
+  /// most solve_max_iterations.
+  double solve_tolerance = 1e-6;
+  int solve_max_iterations = 20;
+  /// The residual safeguard of the continuation: when ||F(U(t), x(t), t)||_2 exceeds
+  /// safeguard_threshold at the start of an update, up to safeguard_corrections damped
+  /// Newton-GMRES corrections of U(t) before the continuation step (0: off, the paper's method).
+  double safeguard_threshold = 1.0;
+  int safeguard_corrections = 0;
+  /// A trust region on the continuation step: when max_k |dt U_dot_k| exceeds step_limit, the
+  /// step dt U_dot is scaled down to it (0: off, the paper's method). It bounds the damage of an
+  /// update where dF/dU is nearly singular (a fold of the solution path), where U_dot blows up.
+  double step_limit = 0.0;
 };
 
 /// Throws hexmpc::ParameterError naming the field ("/N", "/kmax", ...): N >= 1; Tf, alpha, zeta,
 /// dt, fd_step, newton_tolerance, residual_limit positive and finite; newton_max_iterations >= 1;
-/// 1 <= kmax <= decision_dimension (= dim U).
+/// 1 <= kmax <= decision_dimension (= dim U); 1 <= correction_kmax <= dim U, solve_tolerance
+/// and safeguard_threshold positive and finite, solve_max_iterations >= 1, safeguard_corrections
+/// >= 0.
 void validate(const SolverSettings& settings, int decision_dimension);
 
 }  // namespace hexmpc::solver

@@ -25,6 +25,15 @@ enum class NonFiniteSource {
 const char* to_string(UpdateStatus status);
 const char* to_string(NonFiniteSource source);
 
+/// Report of Newton-GMRES corrections of U at a fixed (x, t) (CgmresSolver::correct).
+struct CorrectionResult {
+  int steps = 0;                 // Newton steps accepted
+  int gmres_iterations = 0;      // over all steps
+  double initial_norm = 0.0;     // ||F||_2 before
+  double final_norm = 0.0;       // ||F||_2 after
+  bool converged = false;        // final_norm <= the tolerance asked for
+};
+
 /// Report of one update(t, x).
 struct UpdateResult {
   UpdateStatus status = UpdateStatus::ok;
@@ -33,6 +42,12 @@ struct UpdateResult {
   NonFiniteSource non_finite = NonFiniteSource::none;
   int non_finite_stage = -1;  // grid index i where it was found, -1 when not stage-wise
   GmresResult gmres;          // residual of (15) after kmax iterations
+  /// The residual safeguard (SolverSettings::safeguard_corrections): whether it fired at this
+  /// update and what its corrections did; `correction.final_norm` is ||F|| the continuation
+  /// step then started from.
+  bool safeguard_fired = false;
+  bool step_limited = false;  // the continuation step was scaled down to step_limit
+  CorrectionResult correction;
 };
 
 /// Report of the Newton start-up on (17).
