@@ -78,7 +78,8 @@ std::unique_ptr<sim::Controller> make_cgmres(const Scenario& s, const CostSectio
       const Bounds bounds(c.bound_settings);
       return sim::AttitudeModels::dispatch(c.model, [&](auto model_entry) -> std::unique_ptr<sim::Controller> {
         using Model = typename decltype(model_entry)::Type;
-        return std::make_unique<sim::CgmresController<Model, Bounds>>(airframe, rotors, w, r, g, updates, bounds);
+        return std::make_unique<sim::CgmresController<Model, Bounds>>(airframe, rotors, w, r, g, updates, bounds,
+                                                                       c.model_settings);
       });
     });
   } catch (const ParameterError& e) {

@@ -31,6 +31,11 @@ double cgmres_memory(const Scenario& s, double updates, double nw) {
     doubles += dim * kmax;                // the preconditioned basis Z = M^-1 V of GMRES
     doubles += 9.0 * N * nw;              // the inverse 3x3 rotor blocks of M
   }
+  if (g.method == solver::Method::converged || g.safeguard_corrections > 0) {
+    const double kc = g.correction_kmax;  // the Newton-GMRES corrections' own GMRES and buffers
+    doubles += dim * (kc + 1.0) + (kc + 1.0) * kc + 4.0 * kc + 1.0 + 6.0 * dim;
+    if (g.preconditioner == solver::Preconditioner::stage_block) doubles += dim * kc;
+  }
   doubles += updates;                     // update_us: one time per update, reserved up front
   return doubles * kDoubleBytes + 2.0 * (N + 1.0) * kStageReferenceBytes;
 }
@@ -43,6 +48,11 @@ ResourceEstimate estimate_run(const Scenario& s, bool write_trace) {
   e.samples = std::floor(s.simulation.duration / s.controller.dt + 0.5) + 1.0;
   const bool cgmres = s.controller.type == ControllerType::cgmres;
   e.trace_columns = kFixedTraceColumns + (cgmres ? kCgmresTraceColumns : 0.0);
+  if (cgmres) {
+    const solver::SolverSettings& g = s.controller.cgmres.solver;
+    if (g.method == solver::Method::converged || g.safeguard_corrections > 0) e.trace_columns += 2.0;
+    if (g.prediction_diagnostics) e.trace_columns += 3.0;  // horizon_T, pred_q_norm_max, pred_q_norm_min
+  }
   if (!s.simulation.sensors.ideal) e.trace_columns += 13.0;  // x_meas .. q3_meas
   if (s.controller_switch.enabled) e.trace_columns += 1.0;   // controller
   if (write_trace && s.output.trace) {

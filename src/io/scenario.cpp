@@ -221,6 +221,7 @@ ControllerSection read_controller(ObjectReader r, const model::AirframeParameter
     v.method = r.named("method", v.method, solver::kMethodNames);
     g.bounds = r.named("bounds", g.bounds, sim::BoundPolicies::names);
     read_fields(r, g.bound_settings, fields::kBoundSettings);
+    read_fields(r, g.model_settings, fields::kModelSettings);
     v.preconditioner = r.named("preconditioner", v.preconditioner, solver::kPreconditionerNames);
     v.dt = c.dt;
   }
@@ -360,6 +361,7 @@ json resolved_json(const Scenario& s) {
     const auto& g = c.cgmres;
     write_fields(j["controller"], g.solver, fields::kSolver);
     write_fields(j["controller"], g.bound_settings, fields::kBoundSettings);
+    write_fields(j["controller"], g.model_settings, fields::kModelSettings);
     j["controller"].update({{"model", name_of(sim::AttitudeModels::names, g.model)},
                             {"bounds", name_of(sim::BoundPolicies::names, g.bounds)},
                             {"preconditioner", name_of(solver::kPreconditionerNames, g.solver.preconditioner)},

@@ -55,6 +55,7 @@ struct CgmresSection {
   solver::SolverSettings solver;  // N, T_f, alpha, zeta, kmax, fd_step, Newton start-up, residual_limit, preconditioner; dt = /controller/dt
   ocp::BoundFormulation bounds = ocp::BoundFormulation::dummy;  // "dummy" (the paper's (19)) | "fischer_burmeister"
   ocp::BoundSettings bound_settings;                              // fb_smoothing
+  model::ModelSettings model_settings;                            // quaternion_stabilisation
 };
 
 struct ControllerSection {

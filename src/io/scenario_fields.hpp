@@ -23,7 +23,7 @@ inline const FieldList<AirframeParameters, 7> kAirframe{{
 
 /// /controller with type cgmres: the solver's settings (Table 5), beside model, bounds,
 /// fb_smoothing and preconditioner.
-inline const FieldList<solver::SolverSettings, 15> kSolver{{
+inline const FieldList<solver::SolverSettings, 16> kSolver{{
     field<&solver::SolverSettings::N>("N", Range::integer, 1, 100000, "grid points on the horizon"),
     field<&solver::SolverSettings::Tf>("T_f", Range::positive, 0, 0, "final horizon length of (16) [s]"),
     field<&solver::SolverSettings::alpha>("alpha", Range::positive, 0, 0, "horizon growth rate of (16) [1/s]"),
@@ -39,12 +39,19 @@ inline const FieldList<solver::SolverSettings, 15> kSolver{{
     field<&solver::SolverSettings::safeguard_threshold>("safeguard_threshold", Range::positive, 0, 0, "||F|| above which the safeguard corrects"),
     field<&solver::SolverSettings::safeguard_corrections>("safeguard_corrections", Range::integer, 0, 100000, "Newton-GMRES corrections per update when it fires (0: off)"),
     field<&solver::SolverSettings::step_limit>("step_limit", Range::non_negative, 0, 0, "largest |dt U_dot| entry per update (0: off)"),
+    field<&solver::SolverSettings::prediction_diagnostics>("prediction_diagnostics", Range::any, 0, 0, "trace T(t) and the predicted |q| range"),
 }};
 
 /// /controller with type cgmres: the bound policies' settings (ocp::BoundSettings), beside bounds.
 inline const FieldList<ocp::BoundSettings, 1> kBoundSettings{{
     field<&ocp::BoundSettings::fb_smoothing>("fb_smoothing", Range::positive, 0, 0,
                                              "eps of the smoothed Fischer-Burmeister function"),
+}};
+
+/// /controller with type cgmres: the prediction model's settings (model::ModelSettings).
+inline const FieldList<model::ModelSettings, 1> kModelSettings{{
+    field<&model::ModelSettings::quaternion_stabilisation>("quaternion_stabilisation", Range::non_negative, 0, 0,
+                                                           "kappa of kappa (1 - |q|^2) q in (7) [1/s]"),
 }};
 
 /// /simulation/integrator (CVODE), beside method.

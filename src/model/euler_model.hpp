@@ -34,7 +34,9 @@ class EulerModel : public SeparateAdjointProducts<EulerModel, 12> {
     return xe;
   }
 
-  explicit EulerModel(const Airframe& airframe)
+  /// ModelSettings has nothing for this model: the Euler angles have no norm to restore, so
+  /// quaternion_stabilisation is ignored (a recommended config flies either model unchanged).
+  explicit EulerModel(const Airframe& airframe, const ModelSettings& = {})
       : inverse_mass_(1.0 / airframe.mass()), gravity_(airframe.gravity()), rotation_(airframe) {}
 
   /// The sines and cosines of the three angles: what f and the adjoint products both need at a

@@ -22,8 +22,12 @@ class QuaternionModel : public SeparateAdjointProducts<QuaternionModel, 13> {
   /// The plant's state is this model's state.
   static const State& from_plant_state(const PlantState& x) { return x; }
 
-  explicit QuaternionModel(const Airframe& airframe)
-      : inverse_mass_(1.0 / airframe.mass()), gravity_(airframe.gravity()), rotation_(airframe) {}
+  explicit QuaternionModel(const Airframe& airframe, const ModelSettings& settings = {})
+      : inverse_mass_(1.0 / airframe.mass()),
+        gravity_(airframe.gravity()),
+        kappa_(settings.quaternion_stabilisation),
+        rotation_(airframe) {}
+  double quaternion_stabilisation() const { return kappa_; }
 
   /// x_dot = f(x, u), Eq. (8).
   EIGEN_ALWAYS_INLINE ModelStatus f(const State& x, const Thrusts& u, State& dx) const {
@@ -41,6 +45,13 @@ class QuaternionModel : public SeparateAdjointProducts<QuaternionModel, 13> {
     dx[kAttitude + 1] = 0.5 * (q0 * w[0] + q2 * w[2] - q3 * w[1]);
     dx[kAttitude + 2] = 0.5 * (q0 * w[1] - q1 * w[2] + q3 * w[0]);
     dx[kAttitude + 3] = 0.5 * (q0 * w[2] + q1 * w[1] - q2 * w[0]);
+    if (kappa_ != 0.0) {  // the norm-restoring term kappa (1 - |q|^2) q (ModelSettings)
+      const double e = kappa_ * (1.0 - (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3));
+      dx[kAttitude + 0] += e * q0;
+      dx[kAttitude + 1] += e * q1;
+      dx[kAttitude + 2] += e * q2;
+      dx[kAttitude + 3] += e * q3;
+    }
     return ModelStatus::ok;
   }
 
@@ -73,11 +84,21 @@ class QuaternionModel : public SeparateAdjointProducts<QuaternionModel, 13> {
     fx[kAttitude + 1] = c * (q3 * lv0 - q0 * lv1 - q1 * lv2) - 0.5 * (w0 * lq0 + w2 * lq2 - w1 * lq3);
     fx[kAttitude + 2] = c * (q0 * lv0 + q3 * lv1 - q2 * lv2) - 0.5 * (w1 * lq0 - w2 * lq1 + w0 * lq3);
     fx[kAttitude + 3] = c * (q1 * lv0 + q2 * lv1 + q3 * lv2) - 0.5 * (w2 * lq0 + w1 * lq1 - w0 * lq2);
+    if (kappa_ != 0.0) {
+      // d/dq [kappa (1 - |q|^2) q] = kappa ((1 - |q|^2) I - 2 q q^T), symmetric.
+      const double e = kappa_ * (1.0 - (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3));
+      const double d = 2.0 * kappa_ * (q0 * lq0 + q1 * lq1 + q2 * lq2 + q3 * lq3);
+      fx[kAttitude + 0] += e * lq0 - d * q0;
+      fx[kAttitude + 1] += e * lq1 - d * q1;
+      fx[kAttitude + 2] += e * lq2 - d * q2;
+      fx[kAttitude + 3] += e * lq3 - d * q3;
+    }
     return ModelStatus::ok;
   }
 
  private:
   double inverse_mass_, gravity_;
+  double kappa_;  // ModelSettings::quaternion_stabilisation
   RotationalDynamics rotation_;
 };
 

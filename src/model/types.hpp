@@ -23,4 +23,14 @@ namespace hexmpc::model {
 /// (W(eta) of Eq. B.14 loses rank); its derivatives are then not returned and the caller stops.
 enum class ModelStatus { ok, singular };
 
+/// Settings of the controller's prediction model (/controller/quaternion_stabilisation), beside
+/// the airframe.
+struct ModelSettings {
+  /// kappa [1/s] of the norm-restoring term kappa (1 - |q|^2) q added to q_dot (7) in the
+  /// quaternion model; 0 (the paper) leaves (7) as printed. On |q| = 1 the term vanishes, so the
+  /// continuous model is unchanged; it only damps the growth of |q| that forward Euler (12a)
+  /// causes at yaw rate w, by sqrt(1 + (w dtau / 2)^2) per step. Stable for kappa dtau < 1.
+  double quaternion_stabilisation = 0.0;
+};
+
 }  // namespace hexmpc::model

@@ -3,6 +3,8 @@
 // At the first sample it solves (17) (step 1); at every sample it applies u(t) = u_0(t) (step 2)
 // and advances U to t + dt from the measured state (steps 3-4). Only update() is timed.
 #include <algorithm>
+#include <array>
+#include <limits>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -81,15 +83,20 @@ class CgmresControllerBase : public Controller {
     std::vector<std::string> c{"u1_dummy", "u2_dummy", "u3_dummy", "u4_dummy", "u5_dummy", "u6_dummy",
                                "opt_error", "update_us"};
     if (with_corrections()) c.insert(c.end(), {"newton_steps", "corrected_opt_error"});
+    if (diagnostics_) c.insert(c.end(), {"horizon_T", "pred_q_norm_max", "pred_q_norm_min"});
     return c;
   }
   void extra_values(double* out) const override {
     for (int i = 0; i < kRotorCount; ++i) out[i] = last_dummy_[i];
     out[6] = last_opt_error_;
     out[7] = last_update_us_;
+    int k = 8;
     if (with_corrections()) {
-      out[8] = last_newton_steps_;
-      out[9] = last_corrected_opt_error_;
+      out[k++] = last_newton_steps_;
+      out[k++] = last_corrected_opt_error_;
+    }
+    if (diagnostics_) {
+      for (double v : last_diagnostics_) out[k++] = v;
     }
   }
 
@@ -101,6 +108,8 @@ class CgmresControllerBase : public Controller {
   Thrusts last_dummy_ = Thrusts::Zero();
   double last_opt_error_ = 0.0, last_update_us_ = 0.0;
   double last_newton_steps_ = 0.0, last_corrected_opt_error_ = 0.0;
+  bool diagnostics_ = false;
+  std::array<double, 3> last_diagnostics_{0.0, 0.0, 0.0};  // T(t), max and min |q_i| (NaN: Euler model)
 };
 
 template <class Model, class Bounds = ocp::DummyInputBounds>
@@ -111,8 +120,8 @@ class CgmresController final : public CgmresControllerBase {
   CgmresController(const model::Airframe& airframe, const model::RotorFailure& failure,
                    const ocp::CostWeights& weights, const ocp::References& references,
                    const solver::SolverSettings& settings, long expected_updates,
-                   const Bounds& bounds = Bounds())
-      : problem_(Model(airframe), ocp::ThrustBounds(airframe), failure, weights, references, bounds),
+                   const Bounds& bounds = Bounds(), const model::ModelSettings& model_settings = {})
+      : problem_(Model(airframe, model_settings), ocp::ThrustBounds(airframe), failure, weights, references, bounds),
         solver_(problem_, settings) {
     report_.model = std::string(Model::name);
     report_.bounds = std::string(Bounds::name);
@@ -126,6 +135,7 @@ class CgmresController final : public CgmresControllerBase {
     report_.safeguard_threshold = settings.safeguard_threshold;
     report_.solve_tolerance = settings.solve_tolerance;
     report_.step_limit = settings.step_limit;
+    diagnostics_ = settings.prediction_diagnostics;
   }
 
   std::string name() const override { return "cgmres-" + std::string(Model::name); }
@@ -163,6 +173,7 @@ class CgmresController final : public CgmresControllerBase {
     }
     out.thrusts = solver_.control();  // u(t) = u_0(t), step 2
     last_dummy_ = solver_.dummy_inputs();
+    if (diagnostics_) record_prediction(t, x);
     const solver::UpdateResult r = solver_.update(t, x);  // U(t + dt), steps 3-4
     last_update_us_ = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
     if (settings.method == solver::Method::continuation) {
@@ -233,6 +244,27 @@ class CgmresController final : public CgmresControllerBase {
       }
     }
     return {worst, worst_stage};
+  }
+
+  /// The diagnostics columns: T(t) and the range of |q_i| along the prediction (12a) of the U
+  /// applied at t (not timed).
+  void record_prediction(double t, const typename Model::State& x0) {
+    const int N = solver_.settings().N, m = problem_.stage_dimension();
+    const double T = solver_.horizon_length(t), dtau = T / N;
+    last_diagnostics_ = {T, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+    if constexpr (Model::nx == 13) {
+      typename Model::State x = x0, dx;
+      double hi = x.template segment<4>(Model::kAttitude).norm(), lo = hi;
+      for (int i = 0; i < N; ++i) {
+        if (problem_.dynamics(x, solver_.decision().segment(i * m, m), dx) != model::ModelStatus::ok) break;
+        x += dtau * dx;
+        const double n = x.template segment<4>(Model::kAttitude).norm();
+        hi = std::max(hi, n);
+        lo = std::min(lo, n);
+      }
+      last_diagnostics_[1] = hi;
+      last_diagnostics_[2] = lo;
+    }
   }
 
   ControlOutput& fail(ControlOutput& out, double, solver::UpdateStatus s, const std::string& message) {

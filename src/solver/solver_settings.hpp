@@ -56,6 +56,10 @@ struct SolverSettings {
   /// step dt U_dot is scaled down to it (0: off, the paper's method). It bounds the damage of an
   /// update where dF/dU is nearly singular (a fold of the solution path), where U_dot blows up.
   double step_limit = 0.0;
+  /// Diagnostics only, not part of the method: the controller writes the horizon length T(t) and,
+  /// for the quaternion model, the largest and smallest |q_i| of its prediction (12a) along the
+  /// horizon to the trace (an extra forward sweep per sample, outside the timed update).
+  bool prediction_diagnostics = false;
 };
 
 /// Throws hexmpc::ParameterError naming the field ("/N", "/kmax", ...): N >= 1; Tf, alpha, zeta,

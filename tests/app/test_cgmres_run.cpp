@@ -2,7 +2,10 @@
 // reported (not hidden), the dimension of U per layout, and the Appendix B yaw-rate reference.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "support/cli.hpp"
@@ -92,6 +95,61 @@ TEST(CgmresRun, EquilibriumYawRateIsResolvedAtStartUp) {
   EXPECT_EQ(y["equilibrium"]["status"], "found");
   EXPECT_NEAR(y["w3bar"].get<double>(), y["equilibrium"]["w3bar"].get<double>(), 0.0);
   EXPECT_LT(y["w3bar"].get<double>(), -11.2);  // case 6 asks for a much faster spin than case 4
+}
+
+// The converged reference (/controller/method = converged): every sample's U solves F = 0 to
+// the tolerance, and the trace and summary say so sample by sample.
+TEST(CgmresRun, ConvergedReferenceSolvesEverySampleToTheTolerance) {
+  const auto dir = scratch_dir();
+  const CliResult r = run_cli({"run", source_path("configs/recommended/case1.json").string(), "--out", dir.string(),
+                               "--set", "/simulation/duration=0.2", "--set", "/controller/method=converged", "-q"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json s = json::parse(read_file(dir / "summary.json"));
+  const json& c = s["controller"];
+  EXPECT_EQ(c["method"], "converged");
+  ASSERT_TRUE(c.contains("solve")) << c.dump();
+  EXPECT_EQ(c["solve"]["samples"], c["updates"]);
+  EXPECT_EQ(c["solve"]["not_converged"], 0);
+  EXPECT_LE(c["solve"]["max_final_opt_error"].get<double>(), 1e-6);
+  EXPECT_GE(c["solve"]["steps"].get<long>(), 1);
+  const auto rows = read_csv_cells(dir / "trace.csv");
+  const auto& h = rows.front();
+  const auto col = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(h.begin(), h.end(), name) - h.begin());
+  };
+  const std::size_t steps = col("newton_steps"), residual = col("corrected_opt_error");
+  ASSERT_LT(steps, h.size());
+  ASSERT_LT(residual, h.size());
+  ASSERT_EQ(rows.size(), 202u);  // header and 201 samples
+  for (std::size_t i = 1; i < rows.size(); ++i) EXPECT_LE(std::stod(rows[i][residual]), 1e-6) << "row " << i;
+}
+
+// The residual safeguard fires only above its threshold, says how often, and with a threshold
+// never reached the run is the same as without it.
+TEST(CgmresRun, SafeguardIsReportedAndInertBelowItsThreshold) {
+  const auto dir = scratch_dir();
+  const std::string config = source_path("configs/paper/case1.json").string();
+  const auto run = [&](const std::string& out, std::vector<std::string> sets) {
+    std::vector<std::string> args{"run", config, "--out", (dir / out).string(), "--no-trace", "-q",
+                                  "--set", "/simulation/duration=0.05"};
+    args.insert(args.end(), sets.begin(), sets.end());
+    const CliResult r = run_cli(args);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return json::parse(read_file(dir / out / "summary.json"));
+  };
+  const json plain = run("plain", {});
+  const json quiet = run("quiet", {"--set", "/controller/safeguard_corrections=2", "--set",
+                                   "/controller/safeguard_threshold=1e6"});
+  const json eager = run("eager", {"--set", "/controller/safeguard_corrections=1", "--set",
+                                   "/controller/safeguard_threshold=1e-300"});
+  EXPECT_FALSE(plain["controller"].contains("safeguard"));
+  EXPECT_EQ(quiet["controller"]["safeguard"]["samples"], 0);
+  EXPECT_EQ(quiet["final"]["position"], plain["final"]["position"]);
+  EXPECT_EQ(quiet["final"]["quaternion"], plain["final"]["quaternion"]);
+  // Every update starts above 1e-300, so the safeguard fires at every one of them.
+  EXPECT_EQ(eager["controller"]["safeguard"]["samples"], eager["controller"]["updates"]);
+  EXPECT_GE(eager["controller"]["safeguard"]["steps"].get<long>(), 1);
+  EXPECT_EQ(eager["controller"]["safeguard"]["max_corrections"], 1);
 }
 
 // Invalid solver settings (kmax = 0, kmax > dim U, kmax for an open loop) are hostile files of

@@ -22,10 +22,11 @@ TEST(CrossField, EveryShippedScenarioLoadsWithoutWarnings) {
   }
 }
 
-// The example: case 1's recommended arrays give rotor 6 (stopped in case 1) r' = 0; with
-// rotors 1 and 2 stopped instead, rotor 6 works. Only the dummy-input bounds need r' > 0.
+// The example: case 1's arrays (here the old recommended config, which has dummy bounds)
+// give rotor 6 (stopped in case 1) r' = 0; with rotors 1 and 2 stopped instead, rotor 6 works.
+// Only the dummy-input bounds need r' > 0.
 TEST(CrossField, DummyWeightOfAWorkingRotorMustBePositiveOnlyForDummyBounds) {
-  const auto file = source_path("configs/recommended/case1.json");
+  const auto file = source_path("configs/variants/old-recommended/case1.json");
   const std::string stop12 = "/failure={\"stopped_rotors\":[1,2]}";
   try {
     io::load_scenario(file, {stop12});

@@ -24,6 +24,7 @@ TEST(ScenarioFields, EveryFieldIsInTheConfigsReadme) {
   expect_documented(readme, "/airframe", io::fields::kAirframe);
   expect_documented(readme, "/controller", io::fields::kSolver);
   expect_documented(readme, "/controller", io::fields::kBoundSettings);
+  expect_documented(readme, "/controller", io::fields::kModelSettings);
   expect_documented(readme, "/simulation/integrator", io::fields::kIntegrator);
   expect_documented(readme, "/simulation/recovery", io::fields::kRecovery);
   expect_documented(readme, "/simulation/failure_response", io::fields::kFailureResponse);

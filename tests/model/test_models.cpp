@@ -85,6 +85,44 @@ TEST(QuaternionModel, AdjointProductsMatchFiniteDifferences) {
   }
 }
 
+// The norm-restoring term kappa (1 - |q|^2) q (ModelSettings::quaternion_stabilisation): its
+// adjoint matches finite differences off the unit sphere, where it acts; on |q| = 1 it adds
+// nothing to f; and it pulls |q| back towards 1 from either side.
+TEST(QuaternionModel, NormStabilisationAdjointMatchesFiniteDifferencesAndVanishesOnTheSphere) {
+  const Airframe a;
+  ModelSettings settings;
+  settings.quaternion_stabilisation = 20.0;
+  const QuaternionModel m(a, settings), plain(a);
+  std::mt19937 rng(23);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> scale(0.5, 1.6);
+  for (int trial = 0; trial < 50; ++trial) {
+    auto x = random_quaternion_state(rng);
+    const Thrusts u = random_thrusts(rng);
+    QuaternionModel::State dx_unit, dx_plain;
+    m.f(x, u, dx_unit);
+    plain.f(x, u, dx_plain);
+    EXPECT_LT((dx_unit - dx_plain).norm(), 1e-12) << "trial " << trial;  // |q| = 1: no change
+    const double s = scale(rng);
+    x.segment<4>(9) *= s;  // off the sphere
+    QuaternionModel::State dx;
+    m.f(x, u, dx);
+    // d|q|^2/dt = 2 q . q_dot = 2 kappa (1 - |q|^2) |q|^2: towards 1
+    const double rate = 2.0 * x.segment<4>(9).dot(dx.segment<4>(9));
+    EXPECT_NEAR(rate, 2.0 * 20.0 * (1.0 - s * s) * s * s, 1e-9 * (1.0 + std::abs(rate)));
+    QuaternionModel::State lambda;
+    for (int i = 0; i < 13; ++i) lambda[i] = n(rng);
+    auto g_x = [&](const QuaternionModel::State& xx) {
+      QuaternionModel::State d;
+      m.f(xx, u, d);
+      return lambda.dot(d);
+    };
+    QuaternionModel::State fx;
+    m.f_x_transpose(x, u, lambda, fx);
+    EXPECT_LT(test::relative_error(fx, test::central_gradient<13>(g_x, x)), 1e-6) << "trial " << trial;
+  }
+}
+
 TEST(EulerModel, AdjointProductsMatchFiniteDifferences) {
   const Airframe a;
   const EulerModel m(a);

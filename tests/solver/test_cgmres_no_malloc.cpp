@@ -146,5 +146,17 @@ TEST(CgmresNoMalloc, PreconditionedFischerBurmeisterUpdateDoesNotAllocate) {
   expect_updates_do_not_allocate(ocp::FischerBurmeisterBounds{}, s);
 }
 
+// The recommended setting of issue 15: with the safeguard firing at every update (threshold below
+// any residual) and the step limit, the corrections' buffers are allocated up front too.
+TEST(CgmresNoMalloc, SafeguardAndStepLimitDoNotAllocate) {
+  solver::SolverSettings s;
+  s.preconditioner = solver::Preconditioner::stage_block;
+  s.safeguard_corrections = 2;
+  s.safeguard_threshold = 1e-300;
+  s.correction_kmax = 10;
+  s.step_limit = 1e-3;
+  expect_updates_do_not_allocate(ocp::FischerBurmeisterBounds{}, s);
+}
+
 }  // namespace
 }  // namespace hexmpc
