@@ -10,6 +10,8 @@ is then read for the causes issue 15 names, and deleted unless --keep-traces is 
                   (17) and the first continuation updates);
   dummy_crossing  a working rotor's dummy input u' of (19) became negative (the mirror branch of
                   the dummy formulation, where H_uu < 0) before the failure; dummy bounds only;
+  quaternion_norm the predicted |q| of (12a) passed --q-norm-limit (1.2) along the horizon in the
+                  --window seconds before the failure (forward Euler at a high yaw rate);
   pinned          a working rotor's command sat on a bound (within --pin-tolerance N) for at least
                   80% of the --window seconds before the failure;
   horizon_growing it failed while T(t) of (16) was below 63% of T_f (t < 1/alpha);
@@ -17,7 +19,7 @@ is then read for the causes issue 15 names, and deleted unless --keep-traces is 
                   the same starts) did not recover this start either: the OCP, not the solver.
 
 A run may carry several flags; its primary cause is the first that applies in the order
-reference_fails, startup, dummy_crossing, pinned, horizon_growing, other. The table per case is
+reference_fails, startup, dummy_crossing, quaternion_norm, pinned, horizon_growing, other. The table per case is
 written to OUT/classes.csv (one row per failed run with all flags and figures) and printed as
 Markdown; OUT/summary.md holds the counts.
 
@@ -37,7 +39,32 @@ import subprocess
 import sys
 from collections import Counter, defaultdict
 
-CAUSES = ["reference_fails", "startup", "dummy_crossing", "pinned", "horizon_growing", "other"]
+CAUSES = ["reference_fails", "startup", "dummy_crossing", "quaternion_norm", "pinned", "horizon_growing", "other"]
+
+
+def to_float(v):
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return float("nan")
+
+
+def flag(o, args):
+    """The flags and the primary cause of one run's figures (fresh or read back from classes.csv)."""
+    t_fail, t_ref = to_float(o["t_fail"]), to_float(o["t_ref"])
+    cross = to_float(o["first_dummy_crossing_t"])
+    flags = {
+        "reference_fails": o["id"] in args.reference_failures,
+        "startup": t_fail <= args.startup_window,
+        "dummy_crossing": cross <= t_ref,
+        "quaternion_norm": to_float(o["pred_q_norm_max_window"]) > args.q_norm_limit,
+        "pinned": to_float(o["pinned_share"]) >= 0.8,
+        "horizon_growing": t_ref < 1.0 / to_float(o["alpha"]),
+    }
+    for k, v in flags.items():
+        o[f"flag_{k}"] = int(bool(v))
+    o["primary"] = next((c for c in CAUSES[:-1] if flags[c]), "other")
+    return o
 
 
 def run_one(args, row):
@@ -51,7 +78,7 @@ def run_one(args, row):
     subprocess.run(cmd, capture_output=True, check=False)
     with open(os.path.join(run_dir, "summary.json")) as f:
         summary = json.load(f)
-    figures = analyse(args, row, summary, os.path.join(run_dir, "trace.csv"))
+    figures = flag(analyse(args, row, summary, os.path.join(run_dir, "trace.csv")), args)
     if row["id"] not in args.keep_traces:
         shutil.rmtree(run_dir, ignore_errors=True)
     return figures
@@ -91,14 +118,6 @@ def analyse(args, row, summary, trace_path):
                 default=float("nan"))
     q_max_run = max((float(r["pred_q_norm_max"]) for r in rows if r["pred_q_norm_max"] not in ("", "nan")),
                     default=float("nan"))
-    flags = {
-        "startup": t_fail is not None and t_fail <= args.startup_window,
-        "dummy_crossing": first_cross is not None and first_cross <= t_ref,
-        "pinned": pinned_share >= 0.8,
-        "horizon_growing": t_ref < 1.0 / alpha,
-        "reference_fails": row["id"] in args.reference_failures,
-    }
-    primary = next((c for c in CAUSES[:-1] if flags.get(c)), "other")
     failed_checks = [k for k, v in summary.get("recovery", {}).get("checks", {}).items() if not v.get("pass", True)]
     return {
         "id": row["id"], "scenario": row["scenario"], "status": status,
@@ -106,8 +125,7 @@ def analyse(args, row, summary, trace_path):
         "initial_opt_error": summary["controller"]["initial_solve"]["optimality_error"],
         "first_dummy_crossing_t": "" if first_cross is None else first_cross,
         "pinned_share": round(pinned_share, 3), "pred_q_norm_max_window": q_max, "pred_q_norm_max_run": q_max_run,
-        "failed_checks": ";".join(failed_checks), "primary": primary,
-        **{f"flag_{k}": int(v) for k, v in flags.items()},
+        "failed_checks": ";".join(failed_checks), "alpha": alpha,
     }
 
 
@@ -122,6 +140,7 @@ def main():
     p.add_argument("--startup-window", type=float, default=0.05)
     p.add_argument("--window", type=float, default=0.2)
     p.add_argument("--pin-tolerance", type=float, default=0.01)
+    p.add_argument("--q-norm-limit", type=float, default=1.2, help="quaternion_norm: predicted |q| above this")
     p.add_argument("--keep-traces", nargs="*", default=[])
     args = p.parse_args()
     with open(args.results) as f:
@@ -151,12 +170,9 @@ def main():
     def figures(r):
         if r["id"] not in cached:
             return run_one(args, r)
-        o = dict(cached[r["id"]])
-        o["flag_reference_fails"] = int(r["id"] in args.reference_failures)
-        for k in [k for k in o if k.startswith("flag_")]:
-            o[k] = int(o[k])
-        o["primary"] = next((c for c in CAUSES[:-1] if o.get(f"flag_{c}")), "other")
-        return o
+        o = {k: v for k, v in cached[r["id"]].items() if not k.startswith("flag_") and k != "primary"}
+        o.setdefault("alpha", 0.5)
+        return flag(o, args)
 
     with cf.ThreadPoolExecutor(args.jobs) as ex:
         out = list(ex.map(figures, rows))

@@ -57,6 +57,7 @@ const std::vector<Metric>& metrics() {
       {"safeguard_steps", "/controller/safeguard/steps"},
       {"safeguard_max_final_opt_error", "/controller/safeguard/max_final_opt_error"},
       {"step_limited_updates", "/controller/step_limit/limited_updates"},
+      {"restarts", "/controller/restart/restarts"},
       {"solve_not_converged", "/controller/solve/not_converged"},
       {"solve_max_steps", "/controller/solve/max_steps"},
       {"solve_max_final_opt_error", "/controller/solve/max_final_opt_error"},

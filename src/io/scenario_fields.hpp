@@ -23,7 +23,7 @@ inline const FieldList<AirframeParameters, 7> kAirframe{{
 
 /// /controller with type cgmres: the solver's settings (Table 5), beside model, bounds,
 /// fb_smoothing and preconditioner.
-inline const FieldList<solver::SolverSettings, 16> kSolver{{
+inline const FieldList<solver::SolverSettings, 17> kSolver{{
     field<&solver::SolverSettings::N>("N", Range::integer, 1, 100000, "grid points on the horizon"),
     field<&solver::SolverSettings::Tf>("T_f", Range::positive, 0, 0, "final horizon length of (16) [s]"),
     field<&solver::SolverSettings::alpha>("alpha", Range::positive, 0, 0, "horizon growth rate of (16) [1/s]"),
@@ -39,6 +39,7 @@ inline const FieldList<solver::SolverSettings, 16> kSolver{{
     field<&solver::SolverSettings::safeguard_threshold>("safeguard_threshold", Range::positive, 0, 0, "||F|| above which the safeguard corrects"),
     field<&solver::SolverSettings::safeguard_corrections>("safeguard_corrections", Range::integer, 0, 100000, "Newton-GMRES corrections per update when it fires (0: off)"),
     field<&solver::SolverSettings::step_limit>("step_limit", Range::non_negative, 0, 0, "largest |dt U_dot| entry per update (0: off)"),
+    field<&solver::SolverSettings::restart_threshold>("restart_threshold", Range::non_negative, 0, 0, "||F|| above which U restarts from (17) (0: off)"),
     field<&solver::SolverSettings::prediction_diagnostics>("prediction_diagnostics", Range::any, 0, 0, "trace T(t) and the predicted |q| range"),
 }};
 

@@ -37,6 +37,11 @@ json cgmres_json(const sim::CgmresReport& c) {
   g["max_opt_error_t"] = c.max_optimality_error_t;
   g["method"] = name_of(solver::kMethodNames, c.method);
   if (c.step_limit > 0.0) g["step_limit"] = {{"limit", c.step_limit}, {"limited_updates", c.step_limited}};
+  if (c.restart_threshold > 0.0) {
+    g["restart"] = {{"threshold", c.restart_threshold}, {"restarts", c.restarts},
+                    {"first_t", c.restarts > 0 ? json(c.first_restart_t) : json(nullptr)},
+                    {"last_t", c.restarts > 0 ? json(c.last_restart_t) : json(nullptr)}};
+  }
   if (c.method == solver::Method::converged || c.safeguard_corrections > 0) {
     const sim::CorrectionStats& k = c.corrections;
     json n = {{"samples", k.samples}, {"steps", k.steps}, {"gmres_iterations", k.gmres_iterations},

@@ -63,6 +63,9 @@ struct CgmresReport {
   CorrectionStats corrections;     // the safeguard's or the converged reference's
   double step_limit = 0.0;         // 0: off
   long step_limited = 0;           // updates whose step was scaled down to step_limit
+  double restart_threshold = 0.0;  // 0: off
+  long restarts = 0;               // updates that restarted from (17)
+  double first_restart_t = -1.0, last_restart_t = -1.0;
 };
 
 namespace detail {
@@ -135,6 +138,7 @@ class CgmresController final : public CgmresControllerBase {
     report_.safeguard_threshold = settings.safeguard_threshold;
     report_.solve_tolerance = settings.solve_tolerance;
     report_.step_limit = settings.step_limit;
+    report_.restart_threshold = settings.restart_threshold;
     diagnostics_ = settings.prediction_diagnostics;
   }
 
@@ -182,6 +186,10 @@ class CgmresController final : public CgmresControllerBase {
       if (r.safeguard_fired) report_.corrections.add(t, r.correction);
     }
     if (r.step_limited) ++report_.step_limited;
+    if (r.restarted) {
+      if (report_.restarts++ == 0) report_.first_restart_t = t;
+      report_.last_restart_t = t;
+    }
     report_.update_us.push_back(last_update_us_);
     ++report_.updates;
     last_opt_error_ = r.optimality_error;

@@ -100,12 +100,24 @@ class CgmresSolver {
       return result;
     }
     opt_error_ = result.optimality_error = F_.norm();
-    if (!std::isfinite(opt_error_)) return locate_non_finite(result);
-    if (opt_error_ > settings_.residual_limit) {
+    if (settings_.restart_threshold > 0.0 && !(opt_error_ <= settings_.restart_threshold)) {
+      // The restart: the start-up (17) at x(t), T(t) = 0 from here (initialize() leaves
+      // parameters_ and F_ = F(U, x, t) for the new t0 = t). result.optimality_error keeps the
+      // residual the continuation had reached (the summary's max_opt_error shows it); the
+      // residual limit then judges the restarted U, not the lost one.
+      result.restarted = true;
+      const InitialResult r = initialize(t, x);
+      if (r.status != UpdateStatus::ok) {
+        result.status = r.status;
+        return result;
+      }
+    }
+    if (!std::isfinite(result.optimality_error) && !result.restarted) return locate_non_finite(result);
+    if (result.optimality_error > settings_.residual_limit && !result.restarted) {
       result.status = UpdateStatus::residual_limit;
       return result;
     }
-    if (settings_.safeguard_corrections > 0 && opt_error_ > settings_.safeguard_threshold) {
+    if (settings_.safeguard_corrections > 0 && !result.restarted && opt_error_ > settings_.safeguard_threshold) {
       // The residual safeguard: damped Newton-GMRES on F(U, x, t) = 0 before the continuation
       // step, which then starts from the corrected U (and F_ = F(U, x, t) of it).
       result.safeguard_fired = true;

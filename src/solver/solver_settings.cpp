@@ -33,6 +33,9 @@ void validate(const SolverSettings& s, int decision_dimension) {
   if (!std::isfinite(s.step_limit) || s.step_limit < 0.0) {
     throw ParameterError("/step_limit", "step_limit must be finite and >= 0 (0: off)");
   }
+  if (!std::isfinite(s.restart_threshold) || s.restart_threshold < 0.0) {
+    throw ParameterError("/restart_threshold", "restart_threshold must be finite and >= 0 (0: off)");
+  }
   if (s.solve_max_iterations < 1) {
     throw ParameterError("/solve_max_iterations", "solve_max_iterations must be at least 1");
   }

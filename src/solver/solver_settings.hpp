@@ -56,6 +56,13 @@ struct SolverSettings {
   /// step dt U_dot is scaled down to it (0: off, the paper's method). It bounds the damage of an
   /// update where dF/dU is nearly singular (a fold of the solution path), where U_dot blows up.
   double step_limit = 0.0;
+  /// A restart of the method: when ||F(U(t), x(t), t)||_2 at the start of an update exceeds
+  /// restart_threshold, U is solved afresh by the start-up (17) at x(t) and the horizon (16)
+  /// grows again from T = 0 at t (t0 = t), before the continuation step (0: off, the paper's
+  /// method). The zero-horizon problem is always solved in a few Newton steps, so the solution
+  /// tracked stays bounded when the continuation has lost it; the vehicle flies on a short
+  /// horizon for a while.
+  double restart_threshold = 0.0;
   /// Diagnostics only, not part of the method: the controller writes the horizon length T(t) and,
   /// for the quaternion model, the largest and smallest |q_i| of its prediction (12a) along the
   /// horizon to the trace (an extra forward sweep per sample, outside the timed update).

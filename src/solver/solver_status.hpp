@@ -47,6 +47,7 @@ struct UpdateResult {
   /// step then started from.
   bool safeguard_fired = false;
   bool step_limited = false;  // the continuation step was scaled down to step_limit
+  bool restarted = false;     // restart_threshold: U was solved afresh by (17) and T(t) reset to 0
   CorrectionResult correction;
 };
 

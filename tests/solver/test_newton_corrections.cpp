@@ -159,6 +159,44 @@ TYPED_TEST(NewtonCorrection, StepLimitBoundsTheContinuationStep) {
   EXPECT_GT(limited_updates, 0);
 }
 
+// restart_threshold: above it, U is solved afresh by the start-up (17) at x(t) and T(t) restarts
+// from 0 at t; below it the run is bit for bit the paper's.
+TYPED_TEST(NewtonCorrection, RestartSolvesTheStartUpAgainAndResetsTheHorizon) {
+  const model::Airframe a;
+  SolverSettings plain = preconditioned(), quiet = plain, eager = plain;
+  quiet.restart_threshold = 1e6;
+  eager.restart_threshold = 1e-300;
+  using Solver = CgmresSolver<ocp::Problem<QuaternionModel, TypeParam>>;
+  Solver s0(case1_problem<TypeParam>(a), plain), s1(case1_problem<TypeParam>(a), quiet),
+      s2(case1_problem<TypeParam>(a), eager), fresh(case1_problem<TypeParam>(a), plain);
+  State x = test::paper_initial_state();
+  s0.initialize(0.0, x);
+  s1.initialize(0.0, x);
+  s2.initialize(0.0, x);
+  const QuaternionModel plant(a);
+  for (int k = 1; k <= 20; ++k) {
+    const double t = k * plain.dt;
+    State dx;
+    plant.f(x, s0.control(), dx);
+    x += plain.dt * dx;
+    const UpdateResult r0 = s0.update(t, x), r1 = s1.update(t, x);
+    EXPECT_FALSE(r0.restarted);
+    EXPECT_FALSE(r1.restarted);
+    EXPECT_EQ(s0.decision(), s1.decision()) << "at update " << k;
+  }
+  // Restarted at t: its U before the continuation step is the start-up's at (x, t).
+  const double t = 0.021;
+  const UpdateResult r2 = s2.update(t, x);
+  EXPECT_TRUE(r2.restarted);
+  EXPECT_EQ(r2.status, UpdateStatus::ok);
+  EXPECT_EQ(s2.horizon_length(t), 0.0);
+  EXPECT_GT(s2.horizon_length(t + 0.1), 0.0);
+  const InitialResult start = fresh.initialize(t, x);
+  ASSERT_TRUE(start.converged);
+  const Eigen::VectorXd expected = fresh.decision() + plain.dt * s2.decision_rate();
+  EXPECT_EQ(s2.decision(), expected);  // U(t + dt) = U_start(t) + dt U_dot
+}
+
 TEST(NewtonCorrectionSettings, AreValidated) {
   const auto throws_at = [](SolverSettings s, const char* field) {
     try {
@@ -187,6 +225,9 @@ TEST(NewtonCorrectionSettings, AreValidated) {
   s = {};
   s.step_limit = std::nan("");
   throws_at(s, "/step_limit");
+  s = {};
+  s.restart_threshold = -1.0;
+  throws_at(s, "/restart_threshold");
   EXPECT_NO_THROW(validate(SolverSettings{}, 750));
 }
 
