@@ -219,6 +219,7 @@ ControllerSection read_controller(ObjectReader r, const model::AirframeParameter
                                     std::to_string(v.correction_kmax));
     }
     v.method = r.named("method", v.method, solver::kMethodNames);
+    v.shooting = r.named("shooting", v.shooting, solver::kShootingNames);
     g.bounds = r.named("bounds", g.bounds, sim::BoundPolicies::names);
     read_fields(r, g.bound_settings, fields::kBoundSettings);
     read_fields(r, g.model_settings, fields::kModelSettings);
@@ -365,7 +366,8 @@ json resolved_json(const Scenario& s) {
     j["controller"].update({{"model", name_of(sim::AttitudeModels::names, g.model)},
                             {"bounds", name_of(sim::BoundPolicies::names, g.bounds)},
                             {"preconditioner", name_of(solver::kPreconditionerNames, g.solver.preconditioner)},
-                            {"method", name_of(solver::kMethodNames, g.solver.method)}});
+                            {"method", name_of(solver::kMethodNames, g.solver.method)},
+                            {"shooting", name_of(solver::kShootingNames, g.solver.shooting)}});
   }
   j["cost"] = cost_json(s.cost);
   if (s.nominal_cost) j["nominal_controller"] = {{"cost", cost_json(*s.nominal_cost)}};

@@ -36,6 +36,11 @@ json cgmres_json(const sim::CgmresReport& c) {
   g["max_opt_error"] = c.max_optimality_error;
   g["max_opt_error_t"] = c.max_optimality_error_t;
   g["method"] = name_of(solver::kMethodNames, c.method);
+  g["shooting"] = name_of(solver::kShootingNames, c.shooting);
+  if (c.shooting == solver::Shooting::multiple) {
+    g["max_defect"] = c.max_defect_norm;
+    g["max_defect_t"] = c.max_defect_norm_t;
+  }
   if (c.step_limit > 0.0) g["step_limit"] = {{"limit", c.step_limit}, {"limited_updates", c.step_limited}};
   if (c.restart_threshold > 0.0) {
     g["restart"] = {{"threshold", c.restart_threshold}, {"restarts", c.restarts},

@@ -57,6 +57,9 @@ struct CgmresReport {
   double max_optimality_error_t = 0.0;
   std::vector<double> update_us;  // one per update, steady clock, reserved up front
   solver::Method method = solver::Method::continuation;
+  solver::Shooting shooting = solver::Shooting::single;
+  double max_defect_norm = 0.0;    // multiple shooting: the largest defect norm at an update's start
+  double max_defect_norm_t = 0.0;
   int safeguard_corrections = 0;   // 0: the safeguard is off
   double safeguard_threshold = 0.0;
   double solve_tolerance = 0.0;    // the converged reference's
@@ -86,6 +89,7 @@ class CgmresControllerBase : public Controller {
     std::vector<std::string> c{"u1_dummy", "u2_dummy", "u3_dummy", "u4_dummy", "u5_dummy", "u6_dummy",
                                "opt_error", "update_us"};
     if (with_corrections()) c.insert(c.end(), {"newton_steps", "corrected_opt_error"});
+    if (multiple_shooting()) c.emplace_back("shooting_defect");
     if (diagnostics_) c.insert(c.end(), {"horizon_T", "pred_q_norm_max", "pred_q_norm_min"});
     return c;
   }
@@ -98,6 +102,7 @@ class CgmresControllerBase : public Controller {
       out[k++] = last_newton_steps_;
       out[k++] = last_corrected_opt_error_;
     }
+    if (multiple_shooting()) out[k++] = last_defect_norm_;
     if (diagnostics_) {
       for (double v : last_diagnostics_) out[k++] = v;
     }
@@ -107,10 +112,12 @@ class CgmresControllerBase : public Controller {
   bool with_corrections() const {
     return report_.method == solver::Method::converged || report_.safeguard_corrections > 0;
   }
+  bool multiple_shooting() const { return report_.shooting == solver::Shooting::multiple; }
   CgmresReport report_;
   Thrusts last_dummy_ = Thrusts::Zero();
   double last_opt_error_ = 0.0, last_update_us_ = 0.0;
   double last_newton_steps_ = 0.0, last_corrected_opt_error_ = 0.0;
+  double last_defect_norm_ = 0.0;  // multiple shooting: ||(F_X, F_Lambda)|| at the update's start
   bool diagnostics_ = false;
   std::array<double, 3> last_diagnostics_{0.0, 0.0, 0.0};  // T(t), max and min |q_i| (NaN: Euler model)
 };
@@ -134,6 +141,7 @@ class CgmresController final : public CgmresControllerBase {
     report_.working_rotors = problem_.working_count();
     report_.update_us.reserve(static_cast<std::size_t>(std::max(0L, expected_updates)));
     report_.method = settings.method;
+    report_.shooting = settings.shooting;
     report_.safeguard_corrections = settings.safeguard_corrections;
     report_.safeguard_threshold = settings.safeguard_threshold;
     report_.solve_tolerance = settings.solve_tolerance;
@@ -193,6 +201,13 @@ class CgmresController final : public CgmresControllerBase {
     report_.update_us.push_back(last_update_us_);
     ++report_.updates;
     last_opt_error_ = r.optimality_error;
+    if (multiple_shooting()) {
+      last_defect_norm_ = r.defect_norm;
+      if (r.defect_norm > report_.max_defect_norm || !std::isfinite(r.defect_norm)) {
+        report_.max_defect_norm = r.defect_norm;
+        report_.max_defect_norm_t = t;
+      }
+    }
     if (r.optimality_error > report_.max_optimality_error || !std::isfinite(r.optimality_error)) {
       report_.max_optimality_error = r.optimality_error;
       report_.max_optimality_error_t = t;

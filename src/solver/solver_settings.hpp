@@ -25,6 +25,15 @@ enum class Method { continuation, converged };
 inline constexpr NameTable<Method, 2> kMethodNames{
     {{Method::continuation, "continuation"}, {Method::converged, "converged"}}};
 
+/// How F (13) treats the predicted states and costates (/controller/shooting).
+///  - single: the paper's (Sec. 3.2): x_i and lambda_i follow from U by the sweeps (12a)-(12c).
+///  - multiple: multiple-shooting C/GMRES (Shimizu, Ohtsuka and Diehl, 2009): x_1..x_N and
+///    lambda_1..lambda_N are unknowns beside U, (12a)-(12c) residuals that the continuation drives
+///    to 0 with the rest of F; GMRES still runs on U_dot alone (solver/shooting_sweeps.hpp).
+enum class Shooting { single, multiple };
+inline constexpr NameTable<Shooting, 2> kShootingNames{
+    {{Shooting::single, "single"}, {Shooting::multiple, "multiple"}}};
+
 struct SolverSettings {
   int N = 50;              // grid points on the horizon (Table 5)
   double Tf = 1.0;         // final horizon length T_f of (16) [s]
@@ -40,6 +49,7 @@ struct SolverSettings {
   double residual_limit = 1e3;
   Preconditioner preconditioner = Preconditioner::none;
   Method method = Method::continuation;
+  Shooting shooting = Shooting::single;
   /// GMRES iterations of one Newton-GMRES correction (CgmresSolver::correct), which the converged
   /// reference and the residual safeguard share.
   int correction_kmax = 30;

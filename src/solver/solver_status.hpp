@@ -39,6 +39,8 @@ struct UpdateResult {
   UpdateStatus status = UpdateStatus::ok;
   /// ||F(U(t), x(t), t)||_2: the residual (13) at the start of the update, before U advances.
   double optimality_error = 0.0;
+  /// Multiple shooting: ||(F_X, F_Lambda)||_2, the defects' part of optimality_error (0 otherwise).
+  double defect_norm = 0.0;
   NonFiniteSource non_finite = NonFiniteSource::none;
   int non_finite_stage = -1;  // grid index i where it was found, -1 when not stage-wise
   GmresResult gmres;          // residual of (15) after kmax iterations

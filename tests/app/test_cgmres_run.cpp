@@ -124,6 +124,48 @@ TEST(CgmresRun, ConvergedReferenceSolvesEverySampleToTheTolerance) {
   for (std::size_t i = 1; i < rows.size(); ++i) EXPECT_LE(std::stod(rows[i][residual]), 1e-6) << "row " << i;
 }
 
+// Multiple shooting from the CLI: the summary names it and reports the largest defect, the trace
+// has the defects per sample, each no larger than the whole residual, and the run recovers the
+// start as single shooting does (case 4 of the recommended setting, the first 0.5 s).
+TEST(CgmresRun, MultipleShootingReportsItsDefects) {
+  const auto dir = scratch_dir();
+  const CliResult r = run_cli({"run", source_path("configs/recommended/case4.json").string(), "--out", dir.string(),
+                               "--set", "/simulation/duration=0.5", "--set", "/controller/shooting=multiple", "-q"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json s = json::parse(read_file(dir / "summary.json"));
+  const json& c = s["controller"];
+  EXPECT_EQ(c["shooting"], "multiple");
+  EXPECT_EQ(s["scenario"]["controller"]["shooting"], "multiple");
+  ASSERT_TRUE(c.contains("max_defect")) << c.dump();
+  const double max_defect = c["max_defect"].get<double>();
+  EXPECT_GT(max_defect, 0.0);
+  EXPECT_LE(max_defect, c["max_opt_error"].get<double>());
+  const auto rows = read_csv_cells(dir / "trace.csv");
+  const auto& h = rows.front();
+  const auto col = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(h.begin(), h.end(), name) - h.begin());
+  };
+  const std::size_t defect = col("shooting_defect"), opt = col("opt_error");
+  ASSERT_LT(defect, h.size());
+  ASSERT_EQ(rows.size(), 502u);  // header and 501 samples
+  double largest = 0.0;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const double d = std::stod(rows[i][defect]);
+    EXPECT_LE(d, std::stod(rows[i][opt])) << "row " << i;
+    largest = std::max(largest, d);
+  }
+  EXPECT_DOUBLE_EQ(largest, max_defect);
+  // Single shooting has neither.
+  const auto single = dir / "single";
+  ASSERT_EQ(run_cli({"run", source_path("configs/recommended/case4.json").string(), "--out", single.string(), "--set",
+                     "/simulation/duration=0.05", "-q"})
+                .code,
+            0);
+  const json s1 = json::parse(read_file(single / "summary.json"));
+  EXPECT_EQ(s1["controller"]["shooting"], "single");
+  EXPECT_FALSE(s1["controller"].contains("max_defect"));
+}
+
 // The residual safeguard fires only above its threshold, says how often, and with a threshold
 // never reached the run is the same as without it.
 TEST(CgmresRun, SafeguardIsReportedAndInertBelowItsThreshold) {

@@ -158,5 +158,18 @@ TEST(CgmresNoMalloc, SafeguardAndStepLimitDoNotAllocate) {
   expect_updates_do_not_allocate(ocp::FischerBurmeisterBounds{}, s);
 }
 
+// Multiple shooting (X, Lambda as unknowns), with the safeguard firing at every update so that its
+// condensed Newton steps and line search run too.
+TEST(CgmresNoMalloc, MultipleShootingWithSafeguardDoesNotAllocate) {
+  solver::SolverSettings s;
+  s.preconditioner = solver::Preconditioner::stage_block;
+  s.shooting = solver::Shooting::multiple;
+  s.safeguard_corrections = 2;
+  s.safeguard_threshold = 1e-300;
+  s.correction_kmax = 10;
+  s.step_limit = 1e-3;
+  expect_updates_do_not_allocate(ocp::FischerBurmeisterBounds{}, s);
+}
+
 }  // namespace
 }  // namespace hexmpc
