@@ -248,43 +248,53 @@ class CgmresController final : public CgmresControllerBase {
  private:
   static constexpr double kPi = 3.14159265358979323846;
 
-  /// The predicted pitch closest to +-90 degrees along the horizon (12a) from x with the current U,
-  /// and its stage. Used only to explain a failure, so it may allocate nothing but costs a sweep.
-  std::pair<double, int> closest_predicted_pitch(double t, const typename Model::State& x0) const {
+  /// Visits x_0 = x0 and the states x_1..x_N predicted by (12a) from it with the current U (the
+  /// single-shooting prediction, whatever the solver's shooting), as visit(i, x_i); stops early,
+  /// returning the stage, where the model reports a singular state (else -1). Outside the timed
+  /// update: for diagnostics and failure messages only.
+  template <class Visit>
+  int for_each_predicted_state(double t, const typename Model::State& x0, Visit visit) const {
     const int N = solver_.settings().N, m = problem_.stage_dimension();
     const double dtau = solver_.horizon_length(t) / N;
     typename Model::State x = x0, dx;
-    double worst = x[Model::kAttitude + 1];
-    int worst_stage = 0;
+    visit(0, x);
     for (int i = 0; i < N; ++i) {
-      if (problem_.dynamics(x, solver_.decision().segment(i * m, m), dx) != model::ModelStatus::ok) {
-        return {x[Model::kAttitude + 1], i};
-      }
+      if (problem_.dynamics(x, solver_.decision().segment(i * m, m), dx) != model::ModelStatus::ok) return i;
       x += dtau * dx;
-      if (std::abs(std::cos(x[Model::kAttitude + 1])) < std::abs(std::cos(worst))) {
-        worst = x[Model::kAttitude + 1];
-        worst_stage = i + 1;
-      }
+      visit(i + 1, x);
     }
+    return -1;
+  }
+
+  /// The predicted pitch closest to +-90 degrees along the horizon (12a) from x with the current U,
+  /// and its stage (the stage where the model turned singular, if it did).
+  std::pair<double, int> closest_predicted_pitch(double t, const typename Model::State& x0) const {
+    double worst = x0[Model::kAttitude + 1];
+    int worst_stage = 0;
+    double last = worst;
+    const int singular = for_each_predicted_state(t, x0, [&](int i, const typename Model::State& x) {
+      last = x[Model::kAttitude + 1];
+      if (std::abs(std::cos(last)) < std::abs(std::cos(worst))) {
+        worst = last;
+        worst_stage = i;
+      }
+    });
+    if (singular >= 0) return {last, singular};
     return {worst, worst_stage};
   }
 
   /// The diagnostics columns: T(t) and the range of |q_i| along the prediction (12a) of the U
   /// applied at t (not timed).
   void record_prediction(double t, const typename Model::State& x0) {
-    const int N = solver_.settings().N, m = problem_.stage_dimension();
-    const double T = solver_.horizon_length(t), dtau = T / N;
-    last_diagnostics_ = {T, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+    last_diagnostics_ = {solver_.horizon_length(t), std::numeric_limits<double>::quiet_NaN(),
+                         std::numeric_limits<double>::quiet_NaN()};
     if constexpr (Model::nx == 13) {
-      typename Model::State x = x0, dx;
-      double hi = x.template segment<4>(Model::kAttitude).norm(), lo = hi;
-      for (int i = 0; i < N; ++i) {
-        if (problem_.dynamics(x, solver_.decision().segment(i * m, m), dx) != model::ModelStatus::ok) break;
-        x += dtau * dx;
+      double hi = 0.0, lo = std::numeric_limits<double>::infinity();
+      for_each_predicted_state(t, x0, [&](int, const typename Model::State& x) {
         const double n = x.template segment<4>(Model::kAttitude).norm();
         hi = std::max(hi, n);
         lo = std::min(lo, n);
-      }
+      });
       last_diagnostics_[1] = hi;
       last_diagnostics_[2] = lo;
     }
