@@ -105,22 +105,31 @@ std::vector<BenchCell> run_bench(const std::vector<BenchCase>& cases, const Benc
 }
 
 void print_bench_table(std::ostream& o, const std::vector<BenchCell>& cells, const BenchSettings& b) {
-  o << std::left << std::setw(10) << "scenario" << std::setw(11) << "model" << std::right << std::setw(8)
+  // The scenario column as wide as its longest name, so that it never runs into the model's.
+  int width = 10;
+  for (const auto& c : cells) width = std::max(width, static_cast<int>(c.scenario.size()) + 2);
+  o << std::left << std::setw(width) << "scenario" << std::setw(11) << "model" << std::right << std::setw(8)
     << "updates" << std::setw(10) << "median" << std::setw(10) << "mean" << std::setw(10) << "p99" << std::setw(10)
     << "max" << std::setw(10) << "upd/s" << std::setw(9) << "p99/dt" << std::setw(8) << "q/e" << "  status\n";
   for (const auto& c : cells) {
     const std::string m(name_of(sim::AttitudeModels::names, c.model));
     if (c.us.empty()) {
-      o << std::left << std::setw(10) << c.scenario << std::setw(11) << m << "  no timed updates  " << c.statuses_text()
-        << "\n";
+      o << std::left << std::setw(width) << c.scenario << std::setw(11) << m << "  no timed updates  "
+        << c.statuses_text() << "\n";
       continue;
     }
     const double mean = c.mean(), p99 = c.quantile(0.99), ratio = c.ratio_quaternion_over_euler;
-    o << std::left << std::setw(10) << c.scenario << std::setw(11) << m << std::right << std::fixed
+    o << std::left << std::setw(width) << c.scenario << std::setw(11) << m << std::right << std::fixed
       << std::setprecision(1) << std::setw(8) << c.us.size() << std::setw(10) << c.median() << std::setw(10) << mean
       << std::setw(10) << p99 << std::setw(10) << c.us.back() << std::setw(10) << std::setprecision(0) << 1e6 / mean
-      << std::setw(9) << std::setprecision(3) << p99 * 1e-6 / c.dt << std::setw(8) << (std::isfinite(ratio) ? ratio : 0.0)
-      << "  " << c.statuses_text() << "\n";
+      << std::setw(9) << std::setprecision(3) << p99 * 1e-6 / c.dt << std::setw(8);
+    // q/e needs both models timed in this run; "-" otherwise, never a made-up 0.
+    if (std::isfinite(ratio)) {
+      o << ratio;
+    } else {
+      o << "-";
+    }
+    o << "  " << c.statuses_text() << "\n";
     o.unsetf(std::ios::floatfield);
   }
   o << "Times in microseconds per update (steady clock, update() only, first " << b.warmup

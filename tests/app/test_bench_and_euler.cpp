@@ -82,6 +82,22 @@ TEST(BenchCommand, TimesBothModelsAndWritesCsvAndJson) {
   EXPECT_EQ(csv.rfind("scenario,model,runs,statuses,updates,median_us", 0), 0u);
 }
 
+// The printed table: a scenario name longer than the column still leaves a gap before the model,
+// and with one model timed the quaternion/Euler ratio is "-", not a number nobody measured.
+TEST(BenchCommand, TableKeepsLongNamesApartAndMarksAMissingRatio) {
+  const auto dir = scratch_dir();
+  write_file(dir / "a_long_scenario_name.json", R"({"failure": {"case": 1}, "controller": {"type": "cgmres"},
+    "initial_state": {"velocity": [0, 0, 0], "angular_velocity": [0, 0, 0], "euler_angles": [0.349, 0, 0]}})");
+  const CliResult r = run_cli({"bench", (dir / "a_long_scenario_name.json").string(), "--duration", "0.1",
+                               "--repeat", "1", "--warmup", "10", "--models", "quaternion"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::size_t row = r.out.find("\na_long_scenario_name");
+  ASSERT_NE(row, std::string::npos) << r.out;
+  const std::string line = r.out.substr(row + 1, r.out.find('\n', row + 1) - row - 1);
+  EXPECT_NE(line.find("a_long_scenario_name  quaternion"), std::string::npos) << line;
+  EXPECT_NE(line.find("       -  not_recovered"), std::string::npos) << line;  // 0.1 s: not yet recovered
+}
+
 TEST(BenchCommand, RejectsBadInputBeforeTiming) {
   const auto dir = scratch_dir();
   CliResult r = run_cli({"bench", "--models", "quaternion,rodrigues", "--out", (dir / "b").string()});
