@@ -14,8 +14,8 @@
 // applications of M^-1 besides. With shooting = multiple (solver/shooting_sweeps.hpp), F also
 // holds the defects of (12a)-(12c) at the unknowns X, Lambda; the products are the same
 // differences of carried sweeps, and one more sweep gives X_dot and Lambda_dot after GMRES (kmax +
-// 3 sweeps and one residual per update). All buffers are allocated in the constructor; update()
-// does not allocate.
+// 2 sweeps and one stage-wise residual per update). All buffers are allocated in the constructor;
+// update() does not allocate.
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -72,7 +72,12 @@ class CgmresSolver {
         defect_X_try_(X_try_.size()),
         defect_Lambda_try_(X_try_.size()),
         preconditioner_(settings.preconditioner == Preconditioner::stage_block ? settings.N : 0,
-                        problem.working_count()) {}
+                        problem.working_count()) {
+    // Index 0 of these is never computed; zero, it stays finite when a swap moves it into X.
+    for (auto* v : {&dX_, &dLambda_, &X_try_, &Lambda_try_, &defect_X_try_, &defect_Lambda_try_}) {
+      for (State& x : *v) x.setZero();
+    }
+  }
 
   /// Algorithm 1, step 1: Newton on (17) at T = 0, u_0(0) and mu_0(0) replicated over the
   /// horizon, U_dot = 0. T(t) of (16) counts from t0.
@@ -257,6 +262,9 @@ class CgmresSolver {
   /// Multiple shooting's unknowns x_1..x_N, lambda_1..lambda_N (index 0 unused); empty otherwise.
   const std::vector<State>& shooting_states() const { return sweeps_.X(); }
   const std::vector<State>& shooting_costates() const { return sweeps_.Lambda(); }
+  /// Multiple shooting: F_X,i (i = 0..N-1) and F_Lambda,i (i = 1..N) at the last residual.
+  const std::vector<State>& shooting_state_defects() const { return sweeps_.defect_X(); }
+  const std::vector<State>& shooting_costate_defects() const { return sweeps_.defect_Lambda(); }
   /// Multiple shooting: replaces X and Lambda (N + 1 entries each, index 0 unused), a warm start
   /// from a known trajectory or a test's chosen point; their defects count from the next residual.
   /// Throws std::invalid_argument for single shooting or the wrong length.
@@ -369,9 +377,9 @@ class CgmresSolver {
   ModelStatus residual_at(double t, const State& x, Eigen::Ref<Eigen::VectorXd> F) {
     if (!multiple_) return sweep(t, x, U_, parameters_, 0.0, F);
     if (resync_) {
-      resync_ = false;
       if (sweep(t, x, U_, parameters_, 0.0, F) != ModelStatus::ok) return ModelStatus::singular;
       sweeps_.adopt_sweep();
+      resync_ = false;
     }
     return sweeps_.residual(problem_, horizon_length(t) / settings_.N, x, U_, parameters_, F);
   }
