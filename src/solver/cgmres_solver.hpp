@@ -332,7 +332,8 @@ class CgmresSolver {
                                Lambda_try_, F_line_, defect_X_try_, defect_Lambda_try_) != ModelStatus::ok) {
             continue;
           }
-          trial_norm = std::sqrt(F_line_.squaredNorm() + sweeps_.defect_squared_norm(defect_X_try_, defect_Lambda_try_));
+          trial_norm = std::sqrt(F_line_.squaredNorm() +
+                                 sweeps_.defect_squared_norm(defect_X_try_, defect_Lambda_try_));
         } else {
           if (sweep(t, x, U_line_, parameters_, 0.0, F_line_) != ModelStatus::ok) continue;
           trial_norm = F_line_.norm();

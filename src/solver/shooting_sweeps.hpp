@@ -20,10 +20,9 @@
 // c = 1 - h). carried_sweep() is that sweep; with c = 0 and no defects it is single shooting.
 //
 // All storage is allocated in the constructor; nothing here allocates afterwards.
+#include <Eigen/Dense>
 #include <cmath>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "model/errors.hpp"
 
@@ -71,8 +70,8 @@ class ShootingSweeps {
     problem.terminal_cost_x(xs_[N_], p[N_], lambdas_[N_]);  // (12c)
     if (carry != 0.0) lambdas_[N_] -= carry * defect_Lambda_[N_];
     for (int i = N_ - 1; i >= 0; --i) {  // (12b), (12d), (12e); lambda_0 is not needed but costs nothing
-      ok &= problem.optimality_stage_and_costate(xs_[i], lambdas_[i + 1], U.segment(i * m_, m_), terms_[i], dtau,
-                                                 F.segment(i * m_, m_), lambdas_[i]) == ModelStatus::ok;
+      ok &= problem.optimality_stage_and_costate(xs_[i], lambdas_[i + 1], U.segment(i * m_, m_), terms_[i],
+                                                 dtau, F.segment(i * m_, m_), lambdas_[i]) == ModelStatus::ok;
       if (carry != 0.0 && i > 0) lambdas_[i] -= carry * defect_Lambda_[i];
     }
     return ok ? ModelStatus::ok : ModelStatus::singular;

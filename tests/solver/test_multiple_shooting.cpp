@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "solver/cgmres_solver.hpp"
-#include "support/paper_case1.hpp"
+#include "support/paper_case1_flight.hpp"
 
 namespace hexmpc::solver {
 namespace {
@@ -16,35 +16,11 @@ namespace {
 using model::QuaternionModel;
 using State = QuaternionModel::State;
 
-template <class Bounds>
-ocp::Problem<QuaternionModel, Bounds> case1_problem(const model::Airframe& a) {
-  return ocp::Problem<QuaternionModel, Bounds>(QuaternionModel(a), ocp::ThrustBounds(a),
-                                               model::RotorFailure::paper_case(1), test::paper_case1_weights(),
-                                               test::paper_case1_references(a), Bounds());
-}
-
 SolverSettings settings(Shooting shooting) {
   SolverSettings s;
   s.preconditioner = Preconditioner::stage_block;
   s.shooting = shooting;
   return s;
-}
-
-/// Flies `steps` samples of the closed loop (forward Euler plant) from the paper's start; returns
-/// the state reached at t = steps dt, with the solver at that sample.
-template <class Solver>
-State fly(Solver& solver, const model::Airframe& a, int steps) {
-  State x = test::paper_initial_state();
-  solver.initialize(0.0, x);
-  const QuaternionModel plant(a);
-  const double dt = solver.settings().dt;
-  for (int k = 0; k < steps; ++k) {
-    EXPECT_EQ(solver.update(k * dt, x).status, UpdateStatus::ok);
-    State dx;
-    plant.f(x, solver.control(), dx);
-    x += dt * dx;
-  }
-  return x;
 }
 
 /// X and Lambda moved off their consistent values by up to `size` in every entry.
@@ -71,9 +47,9 @@ TYPED_TEST_SUITE(MultipleShooting, BoundPolicies);
 TYPED_TEST(MultipleShooting, ConsistentTrajectoriesGiveTheSingleShootingResidual) {
   const model::Airframe a;
   using Solver = CgmresSolver<ocp::Problem<QuaternionModel, TypeParam>>;
-  Solver single(case1_problem<TypeParam>(a), settings(Shooting::single));
-  Solver multiple(case1_problem<TypeParam>(a), settings(Shooting::multiple));
-  const State x = fly(single, a, 200);
+  Solver single(test::paper_case1_problem<TypeParam>(a), settings(Shooting::single));
+  Solver multiple(test::paper_case1_problem<TypeParam>(a), settings(Shooting::multiple));
+  const State x = test::fly_paper_case1(single, a, 200);
   const double t = 0.2;
   multiple.initialize(0.0, test::paper_initial_state());
   multiple.set_decision(single.decision());
@@ -99,13 +75,13 @@ TYPED_TEST(MultipleShooting, UpdateLetsEveryDefectDecayAtTheRateZeta) {
   const model::Airframe a;
   using Solver = CgmresSolver<ocp::Problem<QuaternionModel, TypeParam>>;
   SolverSettings s = settings(Shooting::multiple);
-  Solver flown(case1_problem<TypeParam>(a), s);
-  State x = fly(flown, a, 200);
+  Solver flown(test::paper_case1_problem<TypeParam>(a), s);
+  State x = test::fly_paper_case1(flown, a, 200);
   double t = 0.2;
   // A short step: zeta dt = 0.01, so the second-order terms are small beside the decay.
   SolverSettings fine = s;
   fine.dt = 1e-5;
-  Solver solver(case1_problem<TypeParam>(a), fine);
+  Solver solver(test::paper_case1_problem<TypeParam>(a), fine);
   solver.initialize(0.0, test::paper_initial_state());  // t0 = 0, as the solver flown
   solver.set_decision(flown.decision());
   const QuaternionModel plant(a);
@@ -134,7 +110,8 @@ TYPED_TEST(MultipleShooting, UpdateLetsEveryDefectDecayAtTheRateZeta) {
   }
   for (int i = 1; i <= s.N; ++i) {
     ASSERT_GT(DL0[i].norm(), 1e-4);
-    EXPECT_LE((DL1[i] - decay * DL0[i]).norm(), 0.02 * (1.0 - decay) * DL0[i].norm()) << "F_Lambda stage " << i;
+    EXPECT_LE((DL1[i] - decay * DL0[i]).norm(), 0.02 * (1.0 - decay) * DL0[i].norm())
+        << "F_Lambda stage " << i;
   }
 }
 
@@ -146,8 +123,9 @@ TYPED_TEST(MultipleShooting, CorrectionReachesTheSingleShootingSolution) {
   using Solver = CgmresSolver<ocp::Problem<QuaternionModel, TypeParam>>;
   SolverSettings ss = settings(Shooting::single), sm = settings(Shooting::multiple);
   ss.method = sm.method = Method::converged;
-  Solver single(case1_problem<TypeParam>(a), ss), multiple(case1_problem<TypeParam>(a), sm);
-  const State x = fly(single, a, 200);
+  Solver single(test::paper_case1_problem<TypeParam>(a), ss),
+      multiple(test::paper_case1_problem<TypeParam>(a), sm);
+  const State x = test::fly_paper_case1(single, a, 200);
   const double t = 0.2;
   ASSERT_TRUE(single.correct(t, x, 20, 1e-10).converged);
   multiple.initialize(0.0, test::paper_initial_state());
@@ -176,8 +154,8 @@ TYPED_TEST(MultipleShooting, CorrectionReachesTheSingleShootingSolution) {
 TYPED_TEST(MultipleShooting, ClosedLoopFollowsTheSingleShootingSolution) {
   const model::Airframe a;
   using Solver = CgmresSolver<ocp::Problem<QuaternionModel, TypeParam>>;
-  Solver single(case1_problem<TypeParam>(a), settings(Shooting::single));
-  Solver multiple(case1_problem<TypeParam>(a), settings(Shooting::multiple));
+  Solver single(test::paper_case1_problem<TypeParam>(a), settings(Shooting::single));
+  Solver multiple(test::paper_case1_problem<TypeParam>(a), settings(Shooting::multiple));
   State xs = test::paper_initial_state(), xm = xs;
   single.initialize(0.0, xs);
   multiple.initialize(0.0, xm);
@@ -214,7 +192,8 @@ TYPED_TEST(MultipleShooting, RestartStartsWithoutDefects) {
   using Solver = CgmresSolver<ocp::Problem<QuaternionModel, TypeParam>>;
   SolverSettings ss = settings(Shooting::single), sm = settings(Shooting::multiple);
   ss.restart_threshold = sm.restart_threshold = 1e-300;
-  Solver single(case1_problem<TypeParam>(a), ss), multiple(case1_problem<TypeParam>(a), sm);
+  Solver single(test::paper_case1_problem<TypeParam>(a), ss),
+      multiple(test::paper_case1_problem<TypeParam>(a), sm);
   State x = test::paper_initial_state();
   single.initialize(0.0, x);
   multiple.initialize(0.0, x);
@@ -224,7 +203,8 @@ TYPED_TEST(MultipleShooting, RestartStartsWithoutDefects) {
     ASSERT_TRUE(rm.restarted);
     ASSERT_EQ(rm.status, UpdateStatus::ok);
     ASSERT_EQ(rs.status, UpdateStatus::ok);
-    EXPECT_LE((multiple.decision() - single.decision()).norm(), 1e-9 * single.decision().norm()) << "k = " << k;
+    EXPECT_LE((multiple.decision() - single.decision()).norm(), 1e-9 * single.decision().norm())
+        << "k = " << k;
     State dx;
     plant.f(x, single.control(), dx);
     x += 1e-3 * dx;
@@ -234,8 +214,8 @@ TYPED_TEST(MultipleShooting, RestartStartsWithoutDefects) {
 TEST(MultipleShootingSettings, TrajectoriesNeedMultipleShootingAndTheirLength) {
   const model::Airframe a;
   using Solver = CgmresSolver<ocp::Problem<QuaternionModel, ocp::DummyInputBounds>>;
-  Solver single(case1_problem<ocp::DummyInputBounds>(a), settings(Shooting::single));
-  Solver multiple(case1_problem<ocp::DummyInputBounds>(a), settings(Shooting::multiple));
+  Solver single(test::paper_case1_problem<ocp::DummyInputBounds>(a), settings(Shooting::single));
+  Solver multiple(test::paper_case1_problem<ocp::DummyInputBounds>(a), settings(Shooting::multiple));
   const std::vector<State> right(51, State::Zero()), wrong(50, State::Zero());
   EXPECT_THROW(single.set_shooting_trajectories(right, right), std::invalid_argument);
   EXPECT_THROW(multiple.set_shooting_trajectories(wrong, right), std::invalid_argument);

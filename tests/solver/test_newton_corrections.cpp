@@ -8,7 +8,7 @@
 #include <random>
 
 #include "solver/cgmres_solver.hpp"
-#include "support/paper_case1.hpp"
+#include "support/paper_case1_flight.hpp"
 
 namespace hexmpc::solver {
 namespace {
@@ -16,34 +16,10 @@ namespace {
 using model::QuaternionModel;
 using State = QuaternionModel::State;
 
-template <class Bounds>
-ocp::Problem<QuaternionModel, Bounds> case1_problem(const model::Airframe& a) {
-  return ocp::Problem<QuaternionModel, Bounds>(QuaternionModel(a), ocp::ThrustBounds(a),
-                                               model::RotorFailure::paper_case(1), test::paper_case1_weights(),
-                                               test::paper_case1_references(a), Bounds());
-}
-
 SolverSettings preconditioned() {
   SolverSettings s;
   s.preconditioner = Preconditioner::stage_block;
   return s;
-}
-
-/// Flies `steps` samples of the closed loop (forward Euler plant) from the paper's start, so that
-/// the horizon T(t) is no longer 0; returns the state reached, the solver at that sample.
-template <class Solver>
-State fly(Solver& solver, const model::Airframe& a, int steps) {
-  State x = test::paper_initial_state();
-  solver.initialize(0.0, x);
-  const QuaternionModel plant(a);
-  const double dt = solver.settings().dt;
-  for (int k = 0; k < steps; ++k) {
-    EXPECT_EQ(solver.update(k * dt, x).status, UpdateStatus::ok);
-    State dx;
-    plant.f(x, solver.control(), dx);
-    x += dt * dx;
-  }
-  return x;
 }
 
 template <class Bounds>
@@ -57,8 +33,8 @@ TYPED_TEST(NewtonCorrection, ReachesTheToleranceFromAPerturbedDecision) {
   const model::Airframe a;
   SolverSettings s = preconditioned();
   s.method = Method::converged;
-  CgmresSolver<ocp::Problem<QuaternionModel, TypeParam>> solver(case1_problem<TypeParam>(a), s);
-  const State x = fly(solver, a, 200);
+  CgmresSolver<ocp::Problem<QuaternionModel, TypeParam>> solver(test::paper_case1_problem<TypeParam>(a), s);
+  const State x = test::fly_paper_case1(solver, a, 200);
   const double t = 0.2;
   // The continuation's U first, to tolerance: then a perturbation of every entry by up to 1e-3.
   ASSERT_TRUE(solver.correct(t, x, 20, 1e-9).converged);
@@ -87,8 +63,8 @@ TYPED_TEST(NewtonCorrection, NeverRaisesTheResidualAndRespectsTheStepCap) {
   const model::Airframe a;
   SolverSettings s = preconditioned();
   s.safeguard_corrections = 1;
-  CgmresSolver<ocp::Problem<QuaternionModel, TypeParam>> solver(case1_problem<TypeParam>(a), s);
-  const State x = fly(solver, a, 100);
+  CgmresSolver<ocp::Problem<QuaternionModel, TypeParam>> solver(test::paper_case1_problem<TypeParam>(a), s);
+  const State x = test::fly_paper_case1(solver, a, 100);
   Eigen::VectorXd U = solver.decision();
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> d(-0.5, 0.5);
@@ -110,8 +86,8 @@ TYPED_TEST(NewtonCorrection, SafeguardFiresOnlyAboveItsThreshold) {
   quiet.safeguard_threshold = 1e6;
   eager.safeguard_threshold = 1e-14;
   using Solver = CgmresSolver<ocp::Problem<QuaternionModel, TypeParam>>;
-  Solver s0(case1_problem<TypeParam>(a), plain), s1(case1_problem<TypeParam>(a), quiet),
-      s2(case1_problem<TypeParam>(a), eager);
+  Solver s0(test::paper_case1_problem<TypeParam>(a), plain),
+      s1(test::paper_case1_problem<TypeParam>(a), quiet), s2(test::paper_case1_problem<TypeParam>(a), eager);
   const State x = test::paper_initial_state();
   s0.initialize(0.0, x);
   s1.initialize(0.0, x);
@@ -135,7 +111,8 @@ TYPED_TEST(NewtonCorrection, StepLimitBoundsTheContinuationStep) {
   SolverSettings plain = preconditioned(), limited = plain;
   limited.step_limit = 1e-5;
   using Solver = CgmresSolver<ocp::Problem<QuaternionModel, TypeParam>>;
-  Solver s0(case1_problem<TypeParam>(a), plain), s1(case1_problem<TypeParam>(a), limited);
+  Solver s0(test::paper_case1_problem<TypeParam>(a), plain),
+      s1(test::paper_case1_problem<TypeParam>(a), limited);
   const State x = test::paper_initial_state();
   s0.initialize(0.0, x);
   s1.initialize(0.0, x);
@@ -167,8 +144,9 @@ TYPED_TEST(NewtonCorrection, RestartSolvesTheStartUpAgainAndResetsTheHorizon) {
   quiet.restart_threshold = 1e6;
   eager.restart_threshold = 1e-300;
   using Solver = CgmresSolver<ocp::Problem<QuaternionModel, TypeParam>>;
-  Solver s0(case1_problem<TypeParam>(a), plain), s1(case1_problem<TypeParam>(a), quiet),
-      s2(case1_problem<TypeParam>(a), eager), fresh(case1_problem<TypeParam>(a), plain);
+  Solver s0(test::paper_case1_problem<TypeParam>(a), plain),
+      s1(test::paper_case1_problem<TypeParam>(a), quiet), s2(test::paper_case1_problem<TypeParam>(a), eager),
+      fresh(test::paper_case1_problem<TypeParam>(a), plain);
   State x = test::paper_initial_state();
   s0.initialize(0.0, x);
   s1.initialize(0.0, x);

@@ -10,7 +10,7 @@ namespace hexmpc::test {
 inline ocp::CostWeights paper_case1_weights() {
   ocp::CostWeights w;
   w.state << 1, 1, 10, 0.1, 0.1, 0.1, 0.1, 0.1, 0, 0, 25, 25, 0;  // Table 2
-  w.input << 1, 1, 1, 1, 1, 0;                                      // Table 3
+  w.input << 1, 1, 1, 1, 1, 0;                                    // Table 3
   w.dummy << 0.01, 0.01, 0.01, 0.01, 0.01, 0;
   return w;
 }
@@ -30,10 +30,12 @@ inline model::QuaternionModel::State paper_initial_state() {
   return x;
 }
 
-inline ocp::Problem<model::QuaternionModel> paper_case1_problem(const model::Airframe& a) {
-  return ocp::Problem<model::QuaternionModel>(model::QuaternionModel(a), ocp::ThrustBounds(a),
-                                              model::RotorFailure::paper_case(1), paper_case1_weights(),
-                                              paper_case1_references(a));
+/// Case 1's OCP on the quaternion model, with the paper's dummy bounds (19) or another bound policy.
+template <class Bounds = ocp::DummyInputBounds>
+ocp::Problem<model::QuaternionModel, Bounds> paper_case1_problem(const model::Airframe& a) {
+  return ocp::Problem<model::QuaternionModel, Bounds>(
+      model::QuaternionModel(a), ocp::ThrustBounds(a), model::RotorFailure::paper_case(1),
+      paper_case1_weights(), paper_case1_references(a), Bounds());
 }
 
 }  // namespace hexmpc::test
