@@ -20,6 +20,7 @@ import argparse
 import csv
 import math
 import os
+import textwrap
 import sys
 from collections import OrderedDict
 
@@ -106,8 +107,9 @@ def main(argv=None):
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))
 
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4.8))
-    fig.subplots_adjust(left=0.05, right=0.99, top=0.88, bottom=0.13, wspace=0.22)
+    fig, axes = plt.subplots(1, 3, figsize=(15, 5.4))
+    # One legend for the three panels, below them: it covers no data however many settings.
+    fig.subplots_adjust(left=0.05, right=0.99, top=0.86, bottom=0.24, wspace=0.22)
     cmap = plt.get_cmap("tab10")
     cases = sorted({k[0] for rows in settings.values() for k in rows})
     width = 0.8 / max(1, len(settings))
@@ -133,7 +135,6 @@ def main(argv=None):
     axes[0].set_ylim(0, 1.05)
     axes[0].set_ylabel("recovery rate (95% Wilson interval)")
     axes[0].set_title("per case", loc="left")
-    axes[0].legend(fontsize=7, loc="lower left")
     axes[1].set_xlabel("initial tilt (body z from vertical) [deg]")
     axes[1].set_xticks(np.linspace(0, 180, 7))
     axes[1].set_title("against the initial tilt, all cases", loc="left")
@@ -142,10 +143,14 @@ def main(argv=None):
     for ax in axes[1:]:
         ax.set_ylim(-0.03, 1.03)
         ax.set_ylabel("recovery rate")
-        ax.legend(fontsize=7, loc="lower left")
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=min(4, len(labels)), fontsize=8, frameon=False)
     n = {label: len(rows) for label, rows in settings.items()}
-    fig.suptitle("Recovery envelope, 20 s runs from random starts; runs per setting: " +
-                 ", ".join(f"{k} {v}" for k, v in n.items()), fontsize=9, x=0.01, ha="left")
+    counts = set(n.values())
+    runs = (f"{counts.pop()} runs per setting" if len(counts) == 1 else
+            "runs per setting: " + ", ".join(f"{k} {v}" for k, v in n.items()))
+    fig.suptitle("\n".join(textwrap.wrap("Recovery envelope, 20 s runs from random starts; " + runs, 160)),
+                 fontsize=9, x=0.01, ha="left")
     for fmt in args.formats.split(","):
         fig.savefig(os.path.join(args.out, f"envelope_rates.{fmt}"), dpi=100)
     return 0
