@@ -44,7 +44,7 @@ struct RunRecord {
   RunOutcome outcome;
   Controller::State final_state;
   long samples = 0;           // control samples completed
-  long plant_steps = 0;       // CVODE internal steps
+  long plant_steps = 0;       // CVODE internal steps over the run (all reinitialisations)
   long plant_reinits = 0;     // restarts at input jumps
   SaturationStats saturation;
   FlightMetrics metrics;

@@ -112,7 +112,7 @@ CvodePlant::~CvodePlant() = default;
 long CvodePlant::steps() const {
   long n = 0;
   CVodeGetNumSteps(impl_->mem, &n);
-  return n;
+  return steps_before_reinit_ + n;
 }
 
 void CvodePlant::advance(double t_next, const Thrusts& u) {
@@ -123,7 +123,11 @@ void CvodePlant::advance(double t_next, const Thrusts& u) {
     throw IntegratorError(CV_ILL_INPUT, "CV_ILL_INPUT", t_, os.str());
   }
   if (m.started && u != m.u) {
-    // The held input jumps here: restart the multistep method from the current state.
+    // The held input jumps here: restart the multistep method from the current state. CVODE's
+    // step counter restarts with it, so the steps so far are kept first.
+    long n = 0;
+    CVodeGetNumSteps(m.mem, &n);
+    steps_before_reinit_ += n;
     CVodeReInit(m.mem, t_, m.y);
     ++reinits_;
   }

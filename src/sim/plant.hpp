@@ -54,7 +54,7 @@ class CvodePlant {
 
   double t() const { return t_; }
   const State& state() const { return x_; }
-  long steps() const;         // CVODE's internal steps so far
+  long steps() const;         // CVODE's internal steps so far, over every reinitialisation
   long reinitialisations() const { return reinits_; }
 
  private:
@@ -63,6 +63,7 @@ class CvodePlant {
   double t_;
   State x_;
   long reinits_ = 0;
+  long steps_before_reinit_ = 0;  // CVodeGetNumSteps counts from the last CVodeReInit only
 };
 
 /// A classical fixed-step RK4 of the same model under the same held input, for checking CVODE.

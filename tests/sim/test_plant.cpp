@@ -118,6 +118,9 @@ TEST(Plant, MatchesFineRk4UnderZeroOrderHold) {
     }
     EXPECT_LT(test::relative_error(plant.state(), x_rk4), 1000 * rtol) << "rtol " << rtol;
     EXPECT_GT(plant.reinitialisations(), 900);
+    // steps() counts over the whole run: at least one step per sample (it counted only the steps
+    // since the last reinitialisation, a handful, before issue 16's fix).
+    EXPECT_GE(plant.steps(), 1000) << "rtol " << rtol;
   }
 }
 
