@@ -21,12 +21,12 @@ RunReport run_scenario(const Scenario& s, const RunOptions& opt) {
     trace = std::make_unique<CsvTrace>(rep.trace_file, s.output.trace_every);
   }
 
-  const model::Airframe airframe(s.airframe);
   const auto eq = failure_equilibrium(s);  // one Appendix B solve for the warnings and Eq. (22)
   rep.warnings = feasibility_warnings(s, eq);
   const ResolvedYawRate yaw = resolve_yaw_rate(s, eq);
   auto controller = make_controller(s, yaw);
-  sim::Actuators actuators(s.failure.rotors, s.airframe.u_min, s.airframe.u_max, s.failure.stopped_thrust,
+  // The true rotors' range: the plant's (the controller's bounds (18) are /airframe's).
+  sim::Actuators actuators(s.failure.rotors, s.plant.airframe.u_min, s.plant.airframe.u_max, s.failure.stopped_thrust,
                            s.recovery.t_settle, s.failure.time);
   sim::FlightMetrics::Reference ref;
   ref.position = Vec3(s.cost.state_reference[0], s.cost.state_reference[1], s.cost.state_reference[2]);
@@ -35,7 +35,7 @@ RunReport run_scenario(const Scenario& s, const RunOptions& opt) {
   if (has_in_flight_failure(s)) loop.windows = failure_windows(s);
 
   const auto t0 = std::chrono::steady_clock::now();
-  rep.record = sim::run_closed_loop(airframe, actuators, *controller, s.initial_state.x, loop, ref,
+  rep.record = sim::run_closed_loop(s.plant, actuators, *controller, s.initial_state.x, loop, ref,
                                     trace.get(), opt.interrupt);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -47,8 +47,10 @@ RunReport run_scenario(const Scenario& s, const RunOptions& opt) {
   if (write_trace) {
     trace->commit();
     j["trace"] = {{"file", rep.trace_file.filename().string()}, {"rows", trace->rows_written()},
-                  {"every", s.output.trace_every}, {"columns", sim::trace_columns(*controller, s.simulation.sensors)},
-                  {"row_semantics", "row k: state at t_k; applied thrusts u1..u6 act over [t_k, t_k+1)"}};
+                  {"every", s.output.trace_every}, {"columns", sim::trace_columns(*controller, s.simulation.sensors, s.plant.disturbance.active())},
+                  {"row_semantics", s.plant.has_rotor_lag()
+                                        ? "row k: state at t_k; u1..u6: the rotors' thrusts at t_k (rotor lag), u*_cmd: the command over [t_k, t_k+1)"
+                                        : "row k: state at t_k; applied thrusts u1..u6 act over [t_k, t_k+1)"}};
   }
   rep.summary = j;
   if (write) {

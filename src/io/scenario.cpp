@@ -14,35 +14,60 @@ namespace hexmpc::io {
 
 namespace {
 
+// The inertia of an airframe object, as a 3x3 array or {Ixx, Iyy, Izz, Ixy, Iyz, Izx}.
+void read_inertia(ObjectReader& r, model::AirframeParameters& p) {
+  const json* I = r.get("inertia");
+  if (!I) return;
+  const std::string path = r.child_path("inertia");
+  if (I->is_object()) {
+    ObjectReader ir(*I, r.file(), path);
+    const Mat3 d = p.inertia;
+    const double Ixx = ir.number("Ixx", d(0, 0)), Iyy = ir.number("Iyy", d(1, 1)), Izz = ir.number("Izz", d(2, 2));
+    const double Ixy = ir.number("Ixy", d(0, 1)), Iyz = ir.number("Iyz", d(1, 2)), Izx = ir.number("Izx", d(0, 2));
+    ir.finish();
+    p.inertia << Ixx, Ixy, Izx, Ixy, Iyy, Iyz, Izx, Iyz, Izz;
+  } else if (I->is_array() && I->size() == 3) {
+    for (int i = 0; i < 3; ++i) {
+      const json& row = (*I)[static_cast<std::size_t>(i)];
+      const std::string rp = path + "/" + std::to_string(i);
+      if (!row.is_array() || row.size() != 3) throw InputError(r.file(), rp, "expected 3 numbers, got " + describe(row));
+      for (int k = 0; k < 3; ++k) p.inertia(i, k) = finite_number(row[static_cast<std::size_t>(k)], r.file(), rp + "/" + std::to_string(k));
+    }
+  } else {
+    throw InputError(r.file(), path,
+                     "expected a 3x3 array of numbers or an object {Ixx, Iyy, Izz, Ixy, Iyz, Izx}, got " + describe(*I));
+  }
+}
+
 model::AirframeParameters read_airframe(ObjectReader r) {
   // Table 4; an invalid combination is reported at the field it names.
   model::AirframeParameters p;
   read_fields(r, p, fields::kAirframe);
-  if (const json* I = r.get("inertia")) {
-    const std::string path = r.child_path("inertia");
-    if (I->is_object()) {
-      ObjectReader ir(*I, r.file(), path);
-      const Mat3 d = p.inertia;
-      const double Ixx = ir.number("Ixx", d(0, 0)), Iyy = ir.number("Iyy", d(1, 1)), Izz = ir.number("Izz", d(2, 2));
-      const double Ixy = ir.number("Ixy", d(0, 1)), Iyz = ir.number("Iyz", d(1, 2)), Izx = ir.number("Izx", d(0, 2));
-      ir.finish();
-      p.inertia << Ixx, Ixy, Izx, Ixy, Iyy, Iyz, Izx, Iyz, Izz;
-    } else if (I->is_array() && I->size() == 3) {
-      for (int i = 0; i < 3; ++i) {
-        const json& row = (*I)[static_cast<std::size_t>(i)];
-        const std::string rp = path + "/" + std::to_string(i);
-        if (!row.is_array() || row.size() != 3) throw InputError(r.file(), rp, "expected 3 numbers, got " + describe(row));
-        for (int k = 0; k < 3; ++k) p.inertia(i, k) = finite_number(row[static_cast<std::size_t>(k)], r.file(), rp + "/" + std::to_string(k));
-      }
-    } else {
-      throw InputError(r.file(), path,
-                       "expected a 3x3 array of numbers or an object {Ixx, Iyy, Izz, Ixy, Iyz, Izx}, got " + describe(*I));
-    }
-  }
+  read_inertia(r, p);
   r.finish();
   try {
     model::Airframe check(p);
   } catch (const ParameterError& e) {
+    throw InputError(r.file(), r.path() + e.field(), e.what());
+  }
+  return p;
+}
+
+// The true vehicle: the airframe's fields default to the controller's (/airframe).
+sim::PlantSettings read_plant(ObjectReader r, const model::AirframeParameters& model_airframe) {
+  sim::PlantSettings p = sim::PlantSettings::ideal(model_airframe);
+  read_fields(r, p.airframe, fields::kAirframe);
+  read_inertia(r, p.airframe);
+  read_fields(r, p, fields::kPlant);
+  read_fields(r, p.rotors, fields::kRotorDynamics);
+  ObjectReader d = r.object("disturbance");
+  read_fields(d, p.disturbance, fields::kDisturbance);
+  d.finish();
+  r.finish();
+  try {
+    sim::validate(p);
+  } catch (const ParameterError& e) {
+    // The scales multiply the airframe's mass and inertia: an error there names the field given.
     throw InputError(r.file(), r.path() + e.field(), e.what());
   }
   return p;
@@ -97,9 +122,14 @@ FailureSection read_failure(ObjectReader r, ReadForm form) {
   return f;
 }
 
-sim::SensorChannel read_channel(ObjectReader r) {
+// `limits`: the attitude and body-rate channels also take a bias and a saturation range.
+sim::SensorChannel read_channel(ObjectReader r, bool limits) {
   sim::SensorChannel c;
   read_fields(r, c, fields::kSensorChannel);
+  if (limits) {
+    read_fields(r, c, fields::kSensorBias);
+    if (r.has("saturation")) c.saturation = r.positive("saturation", 1.0);
+  }
   r.finish();
   return c;
 }
@@ -112,7 +142,7 @@ sim::SensorSettings read_sensors(ObjectReader r, const json* section) {
     return s;
   }
   s.ideal = false;
-  s.position = read_channel(r.object("position"));
+  s.position = read_channel(r.object("position"), false);
   ObjectReader v = r.object("velocity");
   s.velocity = v.named("source", sim::VelocitySource::true_state, sim::kVelocitySourceNames);
   s.velocity_noise_std = v.non_negative("noise_std", 0.0);
@@ -120,8 +150,8 @@ sim::SensorSettings read_sensors(ObjectReader r, const json* section) {
     v.fail("noise_std", "a differenced velocity carries the position noise; set /sensors/position/noise_std instead");
   }
   v.finish();
-  s.attitude = read_channel(r.object("attitude"));
-  s.body_rates = read_channel(r.object("body_rates"));
+  s.attitude = read_channel(r.object("attitude"), true);
+  s.body_rates = read_channel(r.object("body_rates"), true);
   read_fields(r, s, fields::kSensors);
   r.finish();
   return s;
@@ -340,6 +370,17 @@ json resolved_json(const Scenario& s) {
   j["airframe"] = json::object();
   write_fields(j["airframe"], a, fields::kAirframe);
   j["airframe"]["inertia"] = I;
+  if (s.plant_given) {
+    const auto& p = s.plant;
+    json& jp = j["plant"] = json::object();
+    write_fields(jp, p.airframe, fields::kAirframe);
+    jp["inertia"] = json::array();
+    for (int i = 0; i < 3; ++i) jp["inertia"].push_back({p.airframe.inertia(i, 0), p.airframe.inertia(i, 1), p.airframe.inertia(i, 2)});
+    write_fields(jp, p, fields::kPlant);
+    write_fields(jp, p.rotors, fields::kRotorDynamics);
+    jp["disturbance"] = json::object();
+    write_fields(jp["disturbance"], p.disturbance, fields::kDisturbance);
+  }
   j["failure"] = {{"stopped_rotors", s.failure.rotors.stopped_rotors()},
                   {"working_rotors", s.failure.rotors.working_rotors()},
                   {"stopped_thrust", name_of(sim::kStoppedThrustNames, s.failure.stopped_thrust)}};
@@ -389,6 +430,10 @@ json resolved_json(const Scenario& s) {
     const auto ch = [](const sim::SensorChannel& c) {
       json j = json::object();
       write_fields(j, c, fields::kSensorChannel);
+      if (c.limited()) {  // (attitude and body rates only)
+        write_fields(j, c, fields::kSensorBias);
+        if (std::isfinite(c.saturation)) j["saturation"] = c.saturation;
+      }
       return j;
     };
     const auto& n = m.sensors;
@@ -418,6 +463,11 @@ Scenario parse_scenario(const json& doc, const std::string& file, const std::fil
   s.name = top.string("name", std::filesystem::path(file).stem().string());
   s.description = top.string("description", "");
   s.airframe = read_airframe(top.object("airframe"));
+  s.plant = sim::PlantSettings::ideal(s.airframe);
+  if (const json* p = top.get("plant"); p && !p->is_null()) {
+    s.plant = read_plant(ObjectReader(*p, file, "/plant"), s.airframe);
+    s.plant_given = true;
+  }
   s.failure = read_failure(top.object("failure"), form);
   s.initial_state = read_initial_state(top.object("initial_state"), form);
   s.controller = read_controller(top.object("controller"), s.airframe, s.failure, base_dir, form);

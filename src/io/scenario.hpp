@@ -124,7 +124,9 @@ struct Scenario {
   std::string source;  // the file it came from
   std::string name;
   std::string description;
-  model::AirframeParameters airframe;
+  model::AirframeParameters airframe;  // the controller's model of the vehicle
+  sim::PlantSettings plant;            // the true vehicle (default: the ideal plant of `airframe`)
+  bool plant_given = false;            // /plant was given
   FailureSection failure;
   InitialStateSection initial_state;
   ControllerSection controller;

@@ -112,6 +112,38 @@ inline const FieldList<sim::SensorSettings, 2> kSensors{{
     field<&sim::SensorSettings::seed>("seed", Range::integer, 0, 9007199254740991L, "noise seed (at most 2^53 - 1)"),
 }};
 
+/// /plant, beside its airframe fields (kAirframe, inertia; default: /airframe), the rotor lag
+/// fields and disturbance (sim/plant.hpp).
+inline const FieldList<sim::PlantSettings, 4> kPlant{{
+    field<&sim::PlantSettings::mass_scale>("mass_scale", Range::positive, 0, 0, "true mass = mass_scale * mass"),
+    field<&sim::PlantSettings::inertia_scale>("inertia_scale", Range::positive, 0, 0, "true inertia = inertia_scale * inertia"),
+    field<&sim::PlantSettings::efficiency>("efficiency", Range::any, 0, 0, "thrust per commanded thrust of rotors 1..6, in (0, 1]"),
+    field<&sim::PlantSettings::quaternion_projection>("quaternion_projection", Range::any, 0, 0,
+                                                      "renormalise the plant's q at every sample boundary"),
+}};
+inline const FieldList<sim::RotorDynamics, 2> kRotorDynamics{{
+    field<&sim::RotorDynamics::time_constant>("rotor_time_constant", Range::non_negative, 0, 0,
+                                              "first-order thrust lag tau [s] (0: none)"),
+    field<&sim::RotorDynamics::rate_limit>("thrust_rate_limit", Range::non_negative, 0, 0,
+                                           "largest |dT/dt| of a rotor [N/s] (0: none; needs tau > 0)"),
+}};
+
+/// /plant/disturbance.
+inline const FieldList<sim::DisturbanceSettings, 6> kDisturbance{{
+    field<&sim::DisturbanceSettings::force>("force", Range::any, 0, 0, "constant force, world frame [N] (wind)"),
+    field<&sim::DisturbanceSettings::torque>("torque", Range::any, 0, 0, "constant torque, body frame [N m]"),
+    field<&sim::DisturbanceSettings::force_noise_std>("force_noise_std", Range::non_negative, 0, 0, "[N] per component"),
+    field<&sim::DisturbanceSettings::torque_noise_std>("torque_noise_std", Range::non_negative, 0, 0, "[N m] per component"),
+    field<&sim::DisturbanceSettings::correlation_time>("correlation_time", Range::non_negative, 0, 0,
+                                                       "gust correlation time [s] (0: white, held per sample)"),
+    field<&sim::DisturbanceSettings::seed>("seed", Range::integer, 0, 9007199254740991L, "noise seed (at most 2^53 - 1)"),
+}};
+
+/// /sensors/attitude and /sensors/body_rates, beside saturation (absent: no limit).
+inline const FieldList<sim::SensorChannel, 1> kSensorBias{{
+    field<&sim::SensorChannel::bias>("bias", Range::any, 0, 0, "constant bias per component (roll, pitch, yaw [rad]; rates [rad/s])"),
+}};
+
 /// /output.
 inline const FieldList<OutputSection, 2> kOutput{{
     field<&OutputSection::trace>("trace", Range::any, 0, 0, "write trace.csv"),

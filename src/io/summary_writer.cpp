@@ -207,6 +207,11 @@ json run_summary(const RunFacts& f) {
                      {"max_violation_t", r.saturation.max_violation_t},
                      {"max_violation_after_settle", r.saturation.max_violation_after_settle}};
   j["integrator"] = {{"steps", r.plant_steps}, {"reinitialisations", r.plant_reinits}};
+  // | |q| - 1 | of the plant at the sample boundaries: accumulated drift, or one sample's with projection.
+  j["plant"] = {{"given", s.plant_given},
+                {"quaternion_projection", s.plant.quaternion_projection},
+                {"max_quaternion_norm_error", r.max_quaternion_norm_error},
+                {"final_quaternion_norm", r.final_state.segment<4>(9).norm()}};
   j["timing"] = {{"wall_s", f.wall_s}};
   j["controller"] = controller_json(f.controller, f.yaw);
   if (!f.update_us.empty()) j["timing"]["update_us"] = timing_statistics(f.update_us);

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "sim/disturbances.hpp"
+
 namespace hexmpc::sim {
 
 const char* to_string(RunStatus s) {
@@ -16,12 +18,15 @@ const char* to_string(RunStatus s) {
   return "unknown";
 }
 
-std::vector<std::string> trace_columns(const Controller& controller, const SensorSettings& sensors) {
+std::vector<std::string> trace_columns(const Controller& controller, const SensorSettings& sensors, bool disturbance) {
   std::vector<std::string> c{"t",  "x",  "y",  "z",  "vx", "vy",   "vz",    "wx",  "wy",
                              "wz", "q0", "q1", "q2", "q3", "roll", "pitch", "yaw"};
   for (int i = 1; i <= kRotorCount; ++i) c.push_back("u" + std::to_string(i));
   for (int i = 1; i <= kRotorCount; ++i) c.push_back("u" + std::to_string(i) + "_cmd");
   for (auto& e : sensor_columns(sensors)) c.push_back(e);
+  if (disturbance) {
+    for (const char* e : {"dist_fx", "dist_fy", "dist_fz", "dist_tx", "dist_ty", "dist_tz"}) c.push_back(e);
+  }
   for (auto& e : controller.extra_columns()) c.push_back(e);
   return c;
 }
@@ -40,17 +45,27 @@ RunRecord run_closed_loop(const model::Airframe& airframe, Actuators& actuators,
                           const Controller::State& x0, const ClosedLoopSettings& s,
                           const FlightMetrics::Reference& reference, TraceSink* trace,
                           const std::atomic<bool>* interrupt) {
+  return run_closed_loop(PlantSettings::ideal(airframe.parameters()), actuators, controller, x0, s, reference, trace,
+                         interrupt);
+}
+
+RunRecord run_closed_loop(const PlantSettings& p, Actuators& actuators, Controller& controller,
+                          const Controller::State& x0, const ClosedLoopSettings& s,
+                          const FlightMetrics::Reference& reference, TraceSink* trace,
+                          const std::atomic<bool>* interrupt) {
   RunRecord rec;
   rec.final_state = x0;
   rec.metrics.reset(reference, s.duration);
   for (const auto& w : s.windows) rec.windows.emplace_back(w);
   Sensors sensors(s.sensors, s.dt);
   const bool log_reading = !s.sensors.ideal;
-  const auto columns = trace_columns(controller, s.sensors);
+  const bool disturbed = p.disturbance.active();
+  const auto columns = trace_columns(controller, s.sensors, disturbed);
   std::vector<double> row(columns.size());
   if (trace) trace->begin(columns);
 
-  CvodePlant plant(airframe, s.integrator, 0.0, x0);
+  CvodePlant plant(p, s.integrator, 0.0, x0);
+  Disturbances disturbances(p.disturbance, s.dt);
   // Sample times are k * dt (not accumulated sums) so the grid does not drift.
   const long samples = static_cast<long>(std::llround(s.duration / s.dt));
   Controller::State x = x0;
@@ -60,7 +75,9 @@ RunRecord run_closed_loop(const model::Airframe& airframe, Actuators& actuators,
     for (auto& w : rec.windows) w.add(t, x);
     const Controller::State& reading = sensors.measure(t, x);
     const ControlOutput cmd = controller.control(t, reading);
-    const Thrusts applied = actuators.apply(t, cmd.thrusts);
+    const Thrusts applied = actuators.apply(t, cmd.thrusts);  // the rotors' set-points
+    const Thrusts thrust = plant.rotor_thrusts(applied);       // what they produce at t
+    if (disturbed) disturbances.next();
 
     if (trace) {
       std::size_t j = 0;
@@ -68,10 +85,14 @@ RunRecord run_closed_loop(const model::Airframe& airframe, Actuators& actuators,
       for (int i = 0; i < 13; ++i) row[j++] = x[i];
       const Vec3 eta = model::quaternion_to_euler(x.segment<4>(9));
       for (int i = 0; i < 3; ++i) row[j++] = eta[i];
-      for (int i = 0; i < kRotorCount; ++i) row[j++] = applied[i];
+      for (int i = 0; i < kRotorCount; ++i) row[j++] = thrust[i];
       for (int i = 0; i < kRotorCount; ++i) row[j++] = cmd.thrusts[i];
       if (log_reading) {
         for (int i = 0; i < 13; ++i) row[j++] = reading[i];
+      }
+      if (disturbed) {
+        for (int i = 0; i < 3; ++i) row[j++] = disturbances.force()[i];
+        for (int i = 0; i < 3; ++i) row[j++] = disturbances.torque()[i];
       }
       controller.extra_values(row.data() + j);
       trace->row(row.data(), row.size());
@@ -97,7 +118,7 @@ RunRecord run_closed_loop(const model::Airframe& airframe, Actuators& actuators,
     }
     const double t_next = (k + 1 == samples) ? s.duration : static_cast<double>(k + 1) * s.dt;
     try {
-      plant.advance(t_next, applied);
+      plant.advance(t_next, applied, disturbances.force(), disturbances.torque());
     } catch (const IntegratorError& e) {
       rec.outcome.status = RunStatus::integrator_failed;
       rec.outcome.message = e.what();
@@ -109,6 +130,7 @@ RunRecord run_closed_loop(const model::Airframe& airframe, Actuators& actuators,
   rec.final_state = x;
   rec.plant_steps = plant.steps();
   rec.plant_reinits = plant.reinitialisations();
+  rec.max_quaternion_norm_error = plant.max_quaternion_norm_error();
   rec.saturation = actuators.saturation();
   return rec;
 }

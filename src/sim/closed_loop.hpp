@@ -46,15 +46,19 @@ struct RunRecord {
   long samples = 0;           // control samples completed
   long plant_steps = 0;       // CVODE internal steps over the run (all reinitialisations)
   long plant_reinits = 0;     // restarts at input jumps
+  double max_quaternion_norm_error = 0.0;  // CvodePlant::max_quaternion_norm_error at the end
   SaturationStats saturation;
   FlightMetrics metrics;
   std::vector<WindowMetrics> windows;  // one per ClosedLoopSettings::windows
 };
 
-/// The fixed leading trace columns: t, the 13 states, roll/pitch/yaw (A.8-A.10), applied thrusts
-/// u1..u6, commanded thrusts u1_cmd..u6_cmd; then, with non-ideal sensors, the reading the
-/// controller got (x_meas .. q3_meas); then the controller's own columns.
-std::vector<std::string> trace_columns(const Controller& controller, const SensorSettings& sensors = {});
+/// The fixed leading trace columns: t, the 13 states, roll/pitch/yaw (A.8-A.10), the rotors'
+/// thrusts u1..u6 (held over the sample; with a rotor lag, its state at t), commanded thrusts
+/// u1_cmd..u6_cmd; then, with non-ideal sensors, the reading the controller got (x_meas ..
+/// q3_meas); then, with a disturbance, its force (world frame) and torque (body frame) over the
+/// sample (dist_fx .. dist_tz); then the controller's own columns.
+std::vector<std::string> trace_columns(const Controller& controller, const SensorSettings& sensors = {},
+                                       bool disturbance = false);
 
 /// Runs the loop from x0 at t = 0 for settings.duration. The controller sees the sensors' reading
 /// of the state (settings.sensors), never the state itself. Row k holds the true state at t_k and the
@@ -62,6 +66,11 @@ std::vector<std::string> trace_columns(const Controller& controller, const Senso
 /// command the controller gives there. A controller failure, a model singularity or a plant
 /// failure ends the run early with its status; the rows up to then are all written. `interrupt`,
 /// when set by another thread or a signal handler, ends the run after the current sample.
+RunRecord run_closed_loop(const PlantSettings& plant, Actuators& actuators, Controller& controller,
+                          const Controller::State& x0, const ClosedLoopSettings& settings,
+                          const FlightMetrics::Reference& reference, TraceSink* trace,
+                          const std::atomic<bool>* interrupt = nullptr);
+/// The same with the ideal plant of an airframe (PlantSettings::ideal).
 RunRecord run_closed_loop(const model::Airframe& airframe, Actuators& actuators, Controller& controller,
                           const Controller::State& x0, const ClosedLoopSettings& settings,
                           const FlightMetrics::Reference& reference, TraceSink* trace,

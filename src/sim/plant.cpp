@@ -7,6 +7,10 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
+#include "model/errors.hpp"
+
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <sstream>
 
@@ -38,8 +42,17 @@ std::string explain(int flag) {
 }  // namespace
 
 struct CvodePlant::Impl {
-  model::QuaternionModel model;
-  Thrusts u = Thrusts::Constant(std::numeric_limits<double>::quiet_NaN());
+  model::QuaternionModel model;  // of the true airframe
+  double inverse_mass;
+  Mat3 inertia_inverse;
+  Thrusts efficiency;
+  bool lag;                  // six thrust states after the 13 of (8)
+  double inverse_tau = 0.0;  // 1 / tau
+  double rate_limit = 0.0;   // 0: none
+  sunindextype n;            // 13 or 19
+  Thrusts set = Thrusts::Constant(std::numeric_limits<double>::quiet_NaN());  // efficiency * command
+  Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+  bool disturbed = false;  // force or torque non-zero this sample
   SUNContext ctx = nullptr;
   N_Vector y = nullptr;
   void* mem = nullptr;
@@ -48,17 +61,41 @@ struct CvodePlant::Impl {
   SUNNonlinearSolver NLS = nullptr;
   std::string last_message;
   bool started = false;
+  bool must_reinit = false;  // y was changed outside CVODE (projection)
 
-  explicit Impl(const model::Airframe& a) : model(a) {}
+  explicit Impl(const PlantSettings& p)
+      : model(model::Airframe(p.true_airframe())),
+        inverse_mass(1.0 / p.true_airframe().mass),
+        inertia_inverse(model::Airframe(p.true_airframe()).inertia_inverse()),
+        efficiency(Eigen::Map<const Thrusts>(p.efficiency.data())),
+        lag(p.has_rotor_lag()),
+        inverse_tau(lag ? 1.0 / p.rotors.time_constant : 0.0),
+        rate_limit(p.rotors.rate_limit),
+        n(lag ? model::QuaternionModel::nx + kRotorCount : model::QuaternionModel::nx) {}
 
-  static int rhs(realtype /*t*/, N_Vector y, N_Vector ydot, void* data) {
+  // (8) with the rotors' thrusts and the external force and torque; the lag tau T_dot = T_set - T.
+  static int rhs(realtype /*t*/, N_Vector yv, N_Vector ydot, void* data) {
     auto* self = static_cast<Impl*>(data);
-    Eigen::Map<const State> x(N_VGetArrayPointer(y));
-    Eigen::Map<State> dx(N_VGetArrayPointer(ydot));
+    const double* y = N_VGetArrayPointer(yv);
+    double* dy = N_VGetArrayPointer(ydot);
+    Eigen::Map<const State> x(y);
     if (!x.allFinite()) return -1;
+    const Thrusts thrust = self->lag ? Thrusts(Eigen::Map<const Thrusts>(y + model::QuaternionModel::nx)) : self->set;
+    if (!thrust.allFinite()) return -1;
     State out;
-    self->model.f(x, self->u, out);
-    dx = out;
+    self->model.f(x, thrust, out);
+    if (self->disturbed) {
+      out.segment<3>(3) += self->inverse_mass * self->force;
+      out.segment<3>(6) += self->inertia_inverse * self->torque;
+    }
+    Eigen::Map<State>{dy} = out;
+    if (self->lag) {
+      for (int i = 0; i < kRotorCount; ++i) {
+        double rate = (self->set[i] - thrust[i]) * self->inverse_tau;
+        if (self->rate_limit > 0.0) rate = std::clamp(rate, -self->rate_limit, self->rate_limit);
+        dy[model::QuaternionModel::nx + i] = rate;
+      }
+    }
     return out.allFinite() ? 0 : -1;
   }
 
@@ -81,12 +118,76 @@ struct CvodePlant::Impl {
   }
 };
 
+bool DisturbanceSettings::active() const {
+  const auto nonzero = [](const std::array<double, 3>& v) { return v[0] != 0.0 || v[1] != 0.0 || v[2] != 0.0; };
+  return nonzero(force) || nonzero(torque) || force_noise_std > 0.0 || torque_noise_std > 0.0;
+}
+
+PlantSettings PlantSettings::ideal(const model::AirframeParameters& a) {
+  PlantSettings p;
+  p.airframe = a;
+  return p;
+}
+
+model::AirframeParameters PlantSettings::true_airframe() const {
+  model::AirframeParameters a = airframe;
+  a.mass *= mass_scale;
+  a.inertia *= inertia_scale;
+  return a;
+}
+
+void validate(const PlantSettings& p) {
+  if (!(std::isfinite(p.mass_scale) && p.mass_scale > 0.0)) throw ParameterError("/mass_scale", "expected a scale > 0");
+  if (!(std::isfinite(p.inertia_scale) && p.inertia_scale > 0.0)) {
+    throw ParameterError("/inertia_scale", "expected a scale > 0");
+  }
+  model::Airframe check(p.true_airframe());  // throws ParameterError("/mass", ...) etc.
+  for (std::size_t i = 0; i < p.efficiency.size(); ++i) {
+    const double e = p.efficiency[i];
+    if (!(std::isfinite(e) && e > 0.0 && e <= 1.0)) {
+      std::ostringstream os;
+      os << "expected a thrust efficiency in (0, 1] for rotor " << i + 1 << ", got " << e;
+      throw ParameterError("/efficiency/" + std::to_string(i), os.str());
+    }
+  }
+  const RotorDynamics& r = p.rotors;
+  if (!(std::isfinite(r.time_constant) && r.time_constant >= 0.0)) {
+    throw ParameterError("/rotor_time_constant", "expected a time constant >= 0 [s] (0: no lag)");
+  }
+  if (!(std::isfinite(r.rate_limit) && r.rate_limit >= 0.0)) {
+    throw ParameterError("/thrust_rate_limit", "expected a rate limit >= 0 [N/s] (0: none)");
+  }
+  if (r.rate_limit > 0.0 && r.time_constant == 0.0) {
+    throw ParameterError("/thrust_rate_limit", "a thrust rate limit needs a rotor lag: give /plant/rotor_time_constant > 0");
+  }
+  const DisturbanceSettings& d = p.disturbance;
+  for (double v : {d.force[0], d.force[1], d.force[2], d.torque[0], d.torque[1], d.torque[2]}) {
+    if (!std::isfinite(v)) throw ParameterError("/disturbance", "expected finite forces and torques");
+  }
+  if (!(d.force_noise_std >= 0.0) || !std::isfinite(d.force_noise_std)) {
+    throw ParameterError("/disturbance/force_noise_std", "expected a standard deviation >= 0 [N]");
+  }
+  if (!(d.torque_noise_std >= 0.0) || !std::isfinite(d.torque_noise_std)) {
+    throw ParameterError("/disturbance/torque_noise_std", "expected a standard deviation >= 0 [N m]");
+  }
+  if (!(d.correlation_time >= 0.0) || !std::isfinite(d.correlation_time)) {
+    throw ParameterError("/disturbance/correlation_time", "expected a correlation time >= 0 [s] (0: white)");
+  }
+}
+
 CvodePlant::CvodePlant(const model::Airframe& airframe, const IntegratorSettings& s, double t0, const State& x0)
-    : impl_(std::make_unique<Impl>(airframe)), t_(t0), x_(x0) {
+    : CvodePlant(PlantSettings::ideal(airframe.parameters()), s, t0, x0) {}
+
+CvodePlant::CvodePlant(const PlantSettings& plant, const IntegratorSettings& s, double t0, const State& x0)
+    : impl_(nullptr), t_(t0), x_(x0), quaternion_projection_(plant.quaternion_projection) {
+  validate(plant);
+  impl_ = std::make_unique<Impl>(plant);
   Impl& m = *impl_;
   m.check(SUNContext_Create(nullptr, &m.ctx), "SUNContext_Create");
-  m.y = N_VNew_Serial(model::QuaternionModel::nx, m.ctx);
-  Eigen::Map<State>(N_VGetArrayPointer(m.y)) = x0;
+  m.y = N_VNew_Serial(m.n, m.ctx);
+  double* y = N_VGetArrayPointer(m.y);
+  Eigen::Map<State>{y} = x0;
+  if (m.lag) Eigen::Map<Thrusts>(y + model::QuaternionModel::nx).setZero();  // set at the first sample
   const bool bdf = s.method == IntegratorMethod::bdf;
   m.mem = CVodeCreate(bdf ? CV_BDF : CV_ADAMS, m.ctx);
   if (!m.mem) throw IntegratorError(CV_MEM_FAIL, "CV_MEM_FAIL", t0, "CVodeCreate failed");
@@ -97,7 +198,7 @@ CvodePlant::CvodePlant(const model::Airframe& airframe, const IntegratorSettings
   m.check(CVodeSetMaxNumSteps(m.mem, s.max_steps), "CVodeSetMaxNumSteps");
   if (bdf) {
     // Newton iteration with a dense difference-quotient Jacobian.
-    m.A = SUNDenseMatrix(model::QuaternionModel::nx, model::QuaternionModel::nx, m.ctx);
+    m.A = SUNDenseMatrix(m.n, m.n, m.ctx);
     m.LS = SUNLinSol_Dense(m.y, m.A, m.ctx);
     m.check(CVodeSetLinearSolver(m.mem, m.LS, m.A), "CVodeSetLinearSolver");
   } else {
@@ -115,16 +216,28 @@ long CvodePlant::steps() const {
   return steps_before_reinit_ + n;
 }
 
-void CvodePlant::advance(double t_next, const Thrusts& u) {
+Thrusts CvodePlant::rotor_thrusts(const Thrusts& u) const {
+  const Impl& m = *impl_;
+  if (m.lag && m.started) return Eigen::Map<const Thrusts>(N_VGetArrayPointer(m.y) + model::QuaternionModel::nx);
+  return m.efficiency.cwiseProduct(u);
+}
+
+void CvodePlant::advance(double t_next, const Thrusts& u, const Vec3& force, const Vec3& torque) {
   Impl& m = *impl_;
   if (!(t_next > t_)) {
     std::ostringstream os;
     os << "plant asked to advance from t = " << t_ << " to t = " << t_next;
     throw IntegratorError(CV_ILL_INPUT, "CV_ILL_INPUT", t_, os.str());
   }
-  if (m.started && u != m.u) {
-    // The held input jumps here: restart the multistep method from the current state. CVODE's
-    // step counter restarts with it, so the steps so far are kept first.
+  const Thrusts set = m.efficiency.cwiseProduct(u);
+  if (!m.started && m.lag) {
+    // The rotors start spun up to their first set-point: no start-up transient of the lag.
+    Eigen::Map<Thrusts>(N_VGetArrayPointer(m.y) + model::QuaternionModel::nx) = set;
+    CVodeReInit(m.mem, t_, m.y);
+  }
+  if (m.started && (m.must_reinit || set != m.set || force != m.force || torque != m.torque)) {
+    // The input jumps here (or projection moved the state): restart the multistep method from the
+    // current state. CVODE's step counter restarts with it, so the steps so far are kept first.
     long n = 0;
     CVodeGetNumSteps(m.mem, &n);
     steps_before_reinit_ += n;
@@ -132,7 +245,11 @@ void CvodePlant::advance(double t_next, const Thrusts& u) {
     ++reinits_;
   }
   m.started = true;
-  m.u = u;
+  m.must_reinit = false;
+  m.set = set;
+  m.force = force;
+  m.torque = torque;
+  m.disturbed = !force.isZero(0.0) || !torque.isZero(0.0);
   CVodeSetStopTime(m.mem, t_next);
   realtype t_reached = t_;
   const int flag = CVode(m.mem, t_next, m.y, &t_reached, CV_NORMAL);
@@ -144,7 +261,17 @@ void CvodePlant::advance(double t_next, const Thrusts& u) {
     throw IntegratorError(flag, flag_name(flag), t_reached, os.str());
   }
   t_ = t_next;
-  x_ = Eigen::Map<const State>(N_VGetArrayPointer(m.y));
+  double* y = N_VGetArrayPointer(m.y);
+  Eigen::Map<Vec4> q(y + 9);
+  const double norm = q.norm();
+  max_norm_error_ = std::max(max_norm_error_, std::abs(norm - 1.0));
+  if (quaternion_projection_ && norm != 1.0) {
+    // Projection onto |q| = 1 at the sample boundary, then a restart from the projected state.
+    // (CVODE's own CVodeSetProjFn serves BDF only; Adams-Moulton is the default here.)
+    q /= norm;
+    m.must_reinit = true;
+  }
+  x_ = Eigen::Map<const State>(y);
 }
 
 CvodePlant::State rk4_advance(const model::QuaternionModel& m, const CvodePlant::State& x0, const Thrusts& u,

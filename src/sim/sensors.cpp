@@ -102,6 +102,17 @@ Sensors::State Sensors::truth_at(double s) const {
   return newer->x;  // before the oldest kept state: only at the start (s <= 0)
 }
 
+namespace {
+
+// Bias, then the sensor's range.
+Vec3 limit(const SensorChannel& c, const Vec3& v) {
+  Vec3 out;
+  for (int i = 0; i < 3; ++i) out[i] = std::clamp(v[i] + c.bias[static_cast<std::size_t>(i)], -c.saturation, c.saturation);
+  return out;
+}
+
+}  // namespace
+
 const Sensors::State& Sensors::measure(double t, const State& x) {
   if (settings_.ideal) {
     reading_ = x;
@@ -156,8 +167,10 @@ const Sensors::State& Sensors::measure(double t, const State& x) {
   const long ai = latest_index(ac, t);
   if (ai >= 0 && ai > attitude_index_) {
     Vec4 q = truth_at(sample_time(ac, ai)).segment<4>(9);
-    if (ac.noise_std > 0.0) {
-      q = model::euler_to_quaternion(model::quaternion_to_euler(q) + draw3(ac.noise_std));
+    if (ac.noise_std > 0.0 || ac.limited()) {
+      Vec3 eta = model::quaternion_to_euler(q) + draw3(ac.noise_std);
+      if (ac.limited()) eta = limit(ac, eta);
+      q = model::euler_to_quaternion(eta);
       if (q.dot(reading_.segment<4>(9)) < 0.0) q = -q;
     }
     reading_.segment<4>(9) = q;
@@ -169,7 +182,8 @@ const Sensors::State& Sensors::measure(double t, const State& x) {
   const SensorChannel& rc = settings_.body_rates;
   const long ri = latest_index(rc, t);
   if (ri >= 0 && ri > rates_index_) {
-    reading_.segment<3>(6) = truth_at(sample_time(rc, ri)).segment<3>(6) + draw3(rc.noise_std);
+    const Vec3 w = truth_at(sample_time(rc, ri)).segment<3>(6) + draw3(rc.noise_std);
+    reading_.segment<3>(6) = rc.limited() ? limit(rc, w) : w;
     rates_index_ = ri;
   } else if (ri < 0) {
     rates_index_ = -1;

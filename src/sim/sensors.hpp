@@ -5,7 +5,10 @@
 // Each channel here samples the true state on its own clock, holds the sample until the next
 // one, and may add white noise; every reading may be delayed. With no channel set up
 // (SensorSettings::ideal) the controller sees the true state at each control sample.
+#include <array>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 
 #include "model/named_enum.hpp"
@@ -18,6 +21,11 @@ namespace hexmpc::sim {
 struct SensorChannel {
   double rate = 0.0;       // samples per second; 0: one sample at every control sample
   double noise_std = 0.0;  // standard deviation of white noise on each component (0: none)
+  // Attitude and body rates only: a constant bias on each component, and the sensor's range:
+  // readings beyond +-saturation read +-saturation (a gyro at its full scale).
+  std::array<double, 3> bias{};
+  double saturation = std::numeric_limits<double>::infinity();
+  bool limited() const { return bias[0] != 0.0 || bias[1] != 0.0 || bias[2] != 0.0 || std::isfinite(saturation); }
 };
 
 enum class VelocitySource {

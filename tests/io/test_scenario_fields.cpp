@@ -34,6 +34,11 @@ TEST(ScenarioFields, EveryFieldIsInTheConfigsReadme) {
   expect_documented(readme, "/cost", io::fields::kCost);
   expect_documented(readme, "/cost", io::fields::kTerminalCost);
   expect_documented(readme, "/sensors", io::fields::kSensors);
+  expect_documented(readme, "/sensors/attitude", io::fields::kSensorBias);
+  expect_documented(readme, "/sensors/body_rates", io::fields::kSensorBias);
+  expect_documented(readme, "/plant", io::fields::kPlant);
+  expect_documented(readme, "/plant", io::fields::kRotorDynamics);
+  expect_documented(readme, "/plant/disturbance", io::fields::kDisturbance);
 }
 
 TEST(ScenarioFields, AbsentKeysKeepTheDefaultsAndWrittenValuesReadBack) {
