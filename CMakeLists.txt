@@ -183,6 +183,7 @@ if(HEXMPC_BUILD_BENCH)
   if(benchmark_FOUND AND HEXMPC_BENCH_SOURCES)
     add_executable(hexmpc_microbench ${HEXMPC_BENCH_SOURCES})
     target_link_libraries(hexmpc_microbench PRIVATE hexmpc_core benchmark::benchmark)
+    target_compile_definitions(hexmpc_microbench PRIVATE HEXMPC_BENCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endif()
 endif()
 

@@ -7,6 +7,7 @@ PDFs with TrueType (not Type 3) fonts; diverged, NaN-holding and summary-less tr
 
 Prints 'N passed, N failed' and exits 1 on any failure (77 if matplotlib is missing).
 """
+import csv
 import json
 import math
 import os
@@ -238,6 +239,32 @@ def test_bench(tmp):
         png_ok("plot_bench csv", os.path.join(tmp, "bench_csv", "bench.png"), (1100, 500))
 
 
+def test_robustness(tmp):
+    # The committed plant-mismatch sweeps (results/robustness), without their traces.
+    sweeps = os.path.join(src, "results", "robustness")
+    if not os.path.isfile(os.path.join(sweeps, "robustness_mass_inertia", "results.csv")):
+        return
+    out = os.path.join(tmp, "robustness")
+    readme = os.path.join(tmp, "README.md")
+    with open(readme, "w") as f:
+        f.write("before\n<!-- tables: begin -->\nold\n<!-- tables: end -->\nafter\n")
+    p = run("robustness_report.py", sweeps, "--out", out, "--readme", readme)
+    check("robustness_report: exit 0", p.returncode == 0, p.stderr)
+    png_ok("robustness_report", os.path.join(out, "robustness.png"), (1600, 950))
+    text = open(readme).read()
+    check("robustness_report --readme: replaces the block only",
+          text.startswith("before\n<!-- tables: begin -->\n") and text.endswith("<!-- tables: end -->\nafter\n")
+          and "old" not in text and "### (a)" in text)
+    # The (a) totals agree with a count of the CSV.
+    with open(os.path.join(sweeps, "robustness_mass_inertia", "results.csv"), newline="") as f:
+        rows = list(csv.DictReader(f))
+    k = sum(r["status"] == "recovered" for r in rows)
+    check("robustness_report: (a) total is the CSV's count", "| all | %d | %d/%d = " % (len(rows), k, len(rows)) in text,
+          "expected %d/%d" % (k, len(rows)))
+    p = run("robustness_report.py", sweeps, "--out", out, "--readme", os.path.join(tmp, "missing.md"), expect=1)
+    check("robustness_report: a missing README is an error", p.returncode != 0)
+
+
 def main():
     tmp = tempfile.mkdtemp(prefix="hexmpc-plot-test.")
     try:
@@ -245,6 +272,7 @@ def main():
         test_real_trace(tmp)
         test_sweep(tmp)
         test_bench(tmp)
+        test_robustness(tmp)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     print("%d passed, %d failed" % (passed, failed))
