@@ -125,7 +125,14 @@ const Sensors::State& Sensors::measure(double t, const State& x) {
 
   const auto draw3 = [&](double std) {
     Vec3 n = Vec3::Zero();
-    if (std > 0.0) n = Vec3(noise_(), noise_(), noise_()) * std;
+    if (std > 0.0) {
+      // One statement per draw: the arguments of Vec3(noise_(), noise_(), noise_()) would be
+      // evaluated in an unspecified order (GCC: right to left, Clang: left to right).
+      n[0] = noise_();
+      n[1] = noise_();
+      n[2] = noise_();
+      n *= std;
+    }
     return n;
   };
 

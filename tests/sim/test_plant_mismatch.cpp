@@ -287,3 +287,25 @@ TEST(SensorLimits, AttitudeSaturationClipsTheEulerAngles) {
 
 }  // namespace
 }  // namespace hexmpc::sim
+
+namespace hexmpc::sim {
+namespace {
+
+TEST(SensorNoise, ComponentsAreDrawnInOrderXYZOnEveryCompiler) {
+  // The noise must not depend on the compiler's order of evaluating function arguments.
+  SensorSettings s;
+  s.ideal = false;
+  s.position.noise_std = 1.0;
+  s.seed = 42;
+  Sensors sensors(s, 1e-3);
+  State x = level_at_rest();
+  const State& r = sensors.measure(0.0, x);
+  NormalNoise n(42);
+  const double n1 = n(), n2 = n(), n3 = n();
+  EXPECT_EQ(r[0], n1);
+  EXPECT_EQ(r[1], n2);
+  EXPECT_EQ(r[2], n3);
+}
+
+}  // namespace
+}  // namespace hexmpc::sim
