@@ -3,7 +3,10 @@
 
 Speed comparisons on a shared machine only mean something as ratios measured side by side: this
 runs the baseline and the candidate alternately (A B, B A, A B, ...) for a number of rounds and
-reports, per benchmark, the median over rounds of each build and candidate / baseline.
+reports, per benchmark, the median over rounds of each build and candidate / baseline, and the
+same for the fastest round of each (best of): on a machine whose speed switches between phases
+(this VM runs either about 1.4x slower or not, for seconds to minutes), the medians may compare a
+slow phase of one build with a fast phase of the other; the best-of ratio compares fast with fast.
 
   # Google Benchmark microbenchmarks (bench/microbench.cpp) of two build trees:
   scripts/compare_builds.py microbench OLD/hexmpc_microbench NEW/hexmpc_microbench \\
@@ -109,7 +112,11 @@ def main():
         base, cand = times["baseline"].get(n, []), times["candidate"].get(n, [])
         mb = statistics.median(base) if base else float("nan")
         mc = statistics.median(cand) if cand else float("nan")
+        bb = min(base) if base else float("nan")
+        bc = min(cand) if cand else float("nan")
         rows.append({"benchmark": n, "baseline_us": mb, "candidate_us": mc, "ratio": mc / mb if base and cand else float("nan"),
+                     "baseline_best_us": bb, "candidate_best_us": bc,
+                     "best_ratio": bc / bb if base and cand else float("nan"),
                      "rounds_baseline": len(base), "rounds_candidate": len(cand),
                      "runs_baseline": "; ".join(sorted(notes["baseline"].get(n, []))),
                      "runs_candidate": "; ".join(sorted(notes["candidate"].get(n, [])))})
@@ -120,10 +127,12 @@ def main():
     lines = [f"{a.kind}: {a.rounds} interleaved rounds; baseline `{a.baseline}`, candidate `{a.candidate}`; "
              f"CPU {cpu_model()}; load average at the end {' '.join(f'{x:.2f}' for x in os.getloadavg())}.", "",
              "| benchmark | baseline median [us] | candidate median [us] | candidate / baseline |"
+             " baseline best [us] | candidate best [us] | best / best |"
              + (" baseline runs | candidate runs |" if a.kind == "bench" else ""),
-             "|---|---|---|---|" + ("---|---|" if a.kind == "bench" else "")]
+             "|---|---|---|---|---|---|---|" + ("---|---|" if a.kind == "bench" else "")]
     for r in rows:
-        line = f'| {r["benchmark"]} | {r["baseline_us"]:.3f} | {r["candidate_us"]:.3f} | {r["ratio"]:.3f} |'
+        line = (f'| {r["benchmark"]} | {r["baseline_us"]:.3f} | {r["candidate_us"]:.3f} | {r["ratio"]:.3f} |'
+                f' {r["baseline_best_us"]:.3f} | {r["candidate_best_us"]:.3f} | {r["best_ratio"]:.3f} |')
         if a.kind == "bench":
             line += f' {r["runs_baseline"]} | {r["runs_candidate"]} |'
         lines.append(line)

@@ -73,7 +73,16 @@ class RotationalDynamics {
   }
 
   /// (d w_dot / d u)^T l = (I^-1 T)^T l.
-  EIGEN_ALWAYS_INLINE Thrusts thrust_adjoint(const Vec3& l) const { return torque_per_thrust_transpose_ * l; }
+  EIGEN_ALWAYS_INLINE Thrusts thrust_adjoint(const Vec3& l) const {
+    // T'^T l, summed in the order Eigen's product sums it (the traces are bit-identical): GCC 12
+    // kept the product's kernel out of line in the sweeps (2% of a residual in perf).
+    Thrusts out;
+    for (int i = 0; i < kRotorCount; ++i) {
+      out[i] = torque_per_thrust_transpose_(i, 0) * l[0] + torque_per_thrust_transpose_(i, 1) * l[1] +
+               torque_per_thrust_transpose_(i, 2) * l[2];
+    }
+    return out;
+  }
 
  private:
   ThrustToTorque torque_per_thrust_;  // T' = I^-1 T

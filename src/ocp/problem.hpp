@@ -140,7 +140,9 @@ class Problem {
     } else {
       s = model_.f(x, terms.u, dx);
     }
-    x_next = x + dtau * dx;
+    // Element by element, the same arithmetic as x + dtau * dx: GCC 12 kept Eigen's kernel for
+    // that expression out of line here (8% of a residual evaluation in perf), the loop it inlines.
+    for (int k = 0; k < State::RowsAtCompileTime; ++k) x_next[k] = x[k] + dtau * dx[k];
     return s;
   }
 

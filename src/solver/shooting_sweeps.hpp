@@ -58,23 +58,11 @@ class ShootingSweeps {
   /// and each backward step carry F_Lambda,i, the defects the last residual() left.
   ModelStatus carried_sweep(const Problem& problem, double dtau, const State& x, const Eigen::VectorXd& U,
                             const std::vector<Parameter>& p, double carry, Eigen::Ref<Eigen::VectorXd> F) {
-    bool ok = true;
-    // The thrusts of every stage on six rotors first: the sweeps then read them well after they
-    // were written.
-    for (int i = 0; i < N_; ++i) problem.stage_thrusts(U.segment(i * m_, m_), terms_[i]);
-    xs_[0] = x;
-    for (int i = 0; i < N_; ++i) {  // (12a)
-      ok &= problem.prediction_stage(xs_[i], p[i], dtau, terms_[i], xs_[i + 1]) == ModelStatus::ok;
-      if (carry != 0.0) xs_[i + 1] -= carry * defect_X_[i];
-    }
-    problem.terminal_cost_x(xs_[N_], p[N_], lambdas_[N_]);  // (12c)
-    if (carry != 0.0) lambdas_[N_] -= carry * defect_Lambda_[N_];
-    for (int i = N_ - 1; i >= 0; --i) {  // (12b), (12d), (12e); lambda_0 is not needed but costs nothing
-      ok &= problem.optimality_stage_and_costate(xs_[i], lambdas_[i + 1], U.segment(i * m_, m_), terms_[i],
-                                                 dtau, F.segment(i * m_, m_), lambdas_[i]) == ModelStatus::ok;
-      if (carry != 0.0 && i > 0) lambdas_[i] -= carry * defect_Lambda_[i];
-    }
-    return ok ? ModelStatus::ok : ModelStatus::singular;
+    // The two sweeps are functions of their own: an update ran about 4% faster so than with both
+    // in this one (BM_Update, best of 6 interleaved runs; the residual alone was the same).
+    const bool forward_ok = forward_sweep(problem, dtau, x, U, p, carry);
+    const bool backward_ok = backward_sweep(problem, dtau, U, p, carry, F);
+    return forward_ok && backward_ok ? ModelStatus::ok : ModelStatus::singular;
   }
 
   /// Multiple shooting: F_U of (13) at (U, X, Lambda) into F and the defects F_X, F_Lambda into
@@ -174,6 +162,36 @@ class ShootingSweeps {
   const Trajectory& defect_Lambda() const { return defect_Lambda_; }
 
  private:
+  // (12a) from x, each step less carry F_X,i. The thrusts of every stage on six rotors first:
+  // the sweeps then read them well after they were written.
+  EIGEN_DONT_INLINE bool forward_sweep(const Problem& problem, double dtau, const State& x, const Eigen::VectorXd& U,
+                                       const std::vector<Parameter>& p, double carry) {
+    for (int i = 0; i < N_; ++i) problem.stage_thrusts(U.segment(i * m_, m_), terms_[i]);
+    bool ok = true;
+    xs_[0] = x;
+    for (int i = 0; i < N_; ++i) {
+      ok &= problem.prediction_stage(xs_[i], p[i], dtau, terms_[i], xs_[i + 1]) == ModelStatus::ok;
+      if (carry != 0.0) xs_[i + 1] -= carry * defect_X_[i];
+    }
+    return ok;
+  }
+
+  // (12c), then (12b), (12d), (12e) backwards, each step less carry F_Lambda,i; lambda_0 is not
+  // needed but costs nothing.
+  EIGEN_DONT_INLINE bool backward_sweep(const Problem& problem, double dtau, const Eigen::VectorXd& U,
+                                        const std::vector<Parameter>& p, double carry,
+                                        Eigen::Ref<Eigen::VectorXd> F) {
+    bool ok = true;
+    problem.terminal_cost_x(xs_[N_], p[N_], lambdas_[N_]);
+    if (carry != 0.0) lambdas_[N_] -= carry * defect_Lambda_[N_];
+    for (int i = N_ - 1; i >= 0; --i) {
+      ok &= problem.optimality_stage_and_costate(xs_[i], lambdas_[i + 1], U.segment(i * m_, m_), terms_[i],
+                                                 dtau, F.segment(i * m_, m_), lambdas_[i]) == ModelStatus::ok;
+      if (carry != 0.0 && i > 0) lambdas_[i] -= carry * defect_Lambda_[i];
+    }
+    return ok;
+  }
+
   int N_, m_;
   Trajectory xs_, lambdas_;                          // x_i, lambda_i of the last carried_sweep()
   std::vector<typename Problem::StageTerms> terms_;  // from the forward sweep, for the backward one
