@@ -82,6 +82,11 @@ def fall_off(rows, key, centre):
     return out
 
 
+def span_text(span, show):
+    """A fall_off() span as text: "none" when even the centre value fails."""
+    return "none" if span is None else show(span)
+
+
 def grid_table(title, rows, key, fmt, centre, lines, describe_span):
     f = fall_off(rows, key, centre)
     vals = sorted({float(r[key]) for r in rows})
@@ -161,12 +166,11 @@ def main(argv=None):
     # (b) rotor lag
     b = read(args.sweeps, "robustness_rotor_lag")
     if b:
+        def lag(x):
+            return "%g ms%s" % (1e3 * x[1], "" if x[2] is None else " (fails at %g)" % (1e3 * x[2]))
+
         def lag_span(rec, ctl):
-            def s(x):
-                if x is None:
-                    return "none"
-                return "%g ms%s" % (1e3 * x[1], "" if x[2] is None else " (fails at %g)" % (1e3 * x[2]))
-            return "%s; under control to %s" % (s(rec), s(ctl))
+            return "%s; under control to %s" % (span_text(rec, lag), span_text(ctl, lag))
         grid_table("(b) rotor time constant [ms], the paper's start", b, "rotor_time_constant",
                    lambda v: "%g" % (1e3 * v), 0.0, lines, ("largest tau recovered", lag_span))
         heat(axes[0, 1], b, "rotor_time_constant", "(b) rotor lag, the paper's start", "tau [ms]",
@@ -175,12 +179,11 @@ def main(argv=None):
     # mass fall-off
     m = read(args.sweeps, "robustness_mass")
     if m:
+        def mass(x):
+            return "%+.0f%% to %+.0f%%" % (100 * (x[0] - 1), 100 * (x[1] - 1))
+
         def mass_span(rec, ctl):
-            def s(x):
-                if x is None:
-                    return "none"
-                return "%+.0f%% to %+.0f%%" % (100 * (x[0] - 1), 100 * (x[1] - 1))
-            return "recovered %s; under control %s" % (s(rec), s(ctl))
+            return "recovered %s; under control %s" % (span_text(rec, mass), span_text(ctl, mass))
         grid_table("Mass error: true mass / model mass, the paper's start", m, "mass_scale",
                    lambda v: "%g" % v, 1.0, lines, ("contiguous range around the model's mass", mass_span))
         heat(axes[0, 2], m, "mass_scale", "mass error, the paper's start", "true mass / model mass", lambda v: "%g" % v)

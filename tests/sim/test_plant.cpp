@@ -7,6 +7,7 @@
 #include "sim/closed_loop.hpp"
 #include "sim/open_loop.hpp"
 #include "sim/plant.hpp"
+#include "support/plant_states.hpp"
 #include "support/finite_difference.hpp"
 
 namespace hexmpc::sim {
@@ -14,11 +15,7 @@ namespace {
 
 using State = CvodePlant::State;
 
-State level_at_rest() {
-  State x = State::Zero();
-  x[9] = 1.0;
-  return x;
-}
+using test::level_at_rest;
 
 /// Runs a constant command through CVODE, sample by sample, returning the final state.
 State run_plant(const model::Airframe& a, const State& x0, const Thrusts& u, double duration, double dt,

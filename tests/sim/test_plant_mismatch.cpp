@@ -10,6 +10,7 @@
 #include "model/errors.hpp"
 #include "sim/disturbances.hpp"
 #include "sim/plant.hpp"
+#include "support/plant_states.hpp"
 #include "sim/sensors.hpp"
 
 namespace hexmpc::sim {
@@ -17,11 +18,7 @@ namespace {
 
 using State = CvodePlant::State;
 
-State level_at_rest() {
-  State x = State::Zero();
-  x[9] = 1.0;
-  return x;
-}
+using test::level_at_rest;
 
 // A tumbling start: every rate and every quaternion component non-zero.
 State tumbling() {
