@@ -10,6 +10,23 @@ namespace hexmpc::io {
 
 using nlohmann::json;
 
+namespace {
+
+std::string row_semantics(const sim::PlantSettings& p) {
+  if (p.has_rotor_lag()) {
+    return "row k: state at t_k; u1..u6: the rotors' thrusts at t_k (rotor lag), u*_cmd: the command over [t_k, t_k+1)";
+  }
+  for (double e : p.efficiency) {
+    if (e != 1.0) {
+      return "row k: state at t_k; u1..u6: the rotors' thrusts (/plant/efficiency times the clipped command) over "
+             "[t_k, t_k+1)";
+    }
+  }
+  return "row k: state at t_k; applied thrusts u1..u6 act over [t_k, t_k+1)";
+}
+
+}  // namespace
+
 RunReport run_scenario(const Scenario& s, const RunOptions& opt) {
   RunReport rep;
   const bool write = opt.out_dir.has_value();
@@ -48,9 +65,7 @@ RunReport run_scenario(const Scenario& s, const RunOptions& opt) {
     trace->commit();
     j["trace"] = {{"file", rep.trace_file.filename().string()}, {"rows", trace->rows_written()},
                   {"every", s.output.trace_every}, {"columns", sim::trace_columns(*controller, s.simulation.sensors, s.plant.disturbance.active())},
-                  {"row_semantics", s.plant.has_rotor_lag()
-                                        ? "row k: state at t_k; u1..u6: the rotors' thrusts at t_k (rotor lag), u*_cmd: the command over [t_k, t_k+1)"
-                                        : "row k: state at t_k; applied thrusts u1..u6 act over [t_k, t_k+1)"}};
+                  {"row_semantics", row_semantics(s.plant)}};
   }
   rep.summary = j;
   if (write) {

@@ -5,7 +5,9 @@
 namespace hexmpc::sim {
 
 Disturbances::Disturbances(const DisturbanceSettings& settings, double dt)
-    : s_(settings), noisy_(settings.force_noise_std > 0.0 || settings.torque_noise_std > 0.0), noise_(settings.seed) {
+    : s_(settings),
+      noisy_(settings.force_noise_std > 0.0 || settings.torque_noise_std > 0.0),
+      noise_(settings.seed ^ kStream) {
   if (s_.correlation_time > 0.0) {
     a_ = std::exp(-dt / s_.correlation_time);
     b_ = std::sqrt(1.0 - a_ * a_);

@@ -5,6 +5,8 @@
 // which keeps the standard deviation sigma at every sample (exact discretisation of the
 // Ornstein-Uhlenbeck process). The noise comes from NormalNoise, so it is the same on every
 // platform for the same seed.
+#include <cstdint>
+
 #include "sim/plant.hpp"
 #include "sim/sensors.hpp"
 
@@ -12,6 +14,11 @@ namespace hexmpc::sim {
 
 class Disturbances {
  public:
+  /// Mixed into the seed: the disturbance has a stream of its own, so that with equal seeds (both
+  /// default to 1) its noise is not the sensors' noise, which would let the controller read the
+  /// coming gust off its position error.
+  static constexpr std::uint64_t kStream = 0x9E3779B97F4A7C15ULL;
+
   Disturbances(const DisturbanceSettings& settings, double dt);
 
   /// Draws the next sample's force (world frame) and torque (body frame). Call once per sample.

@@ -233,7 +233,7 @@ void CvodePlant::advance(double t_next, const Thrusts& u, const Vec3& force, con
   if (!m.started && m.lag) {
     // The rotors start spun up to their first set-point: no start-up transient of the lag.
     Eigen::Map<Thrusts>(N_VGetArrayPointer(m.y) + model::QuaternionModel::nx) = set;
-    CVodeReInit(m.mem, t_, m.y);
+    m.check(CVodeReInit(m.mem, t_, m.y), "CVodeReInit");
   }
   if (m.started && (m.must_reinit || set != m.set || force != m.force || torque != m.torque)) {
     // The input jumps here (or projection moved the state): restart the multistep method from the
@@ -241,7 +241,7 @@ void CvodePlant::advance(double t_next, const Thrusts& u, const Vec3& force, con
     long n = 0;
     CVodeGetNumSteps(m.mem, &n);
     steps_before_reinit_ += n;
-    CVodeReInit(m.mem, t_, m.y);
+    m.check(CVodeReInit(m.mem, t_, m.y), "CVodeReInit");
     ++reinits_;
   }
   m.started = true;

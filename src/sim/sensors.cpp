@@ -104,10 +104,14 @@ Sensors::State Sensors::truth_at(double s) const {
 
 namespace {
 
-// Bias, then the sensor's range.
-Vec3 limit(const SensorChannel& c, const Vec3& v) {
+// Bias, then the sensor's range on the first `limited` components (attitude: roll and pitch;
+// a heading is not clipped: a spinning vehicle's yaw sweeps through +-pi).
+Vec3 limit(const SensorChannel& c, const Vec3& v, int limited) {
   Vec3 out;
-  for (int i = 0; i < 3; ++i) out[i] = std::clamp(v[i] + c.bias[static_cast<std::size_t>(i)], -c.saturation, c.saturation);
+  for (int i = 0; i < 3; ++i) {
+    out[i] = v[i] + c.bias[static_cast<std::size_t>(i)];
+    if (i < limited) out[i] = std::clamp(out[i], -c.saturation, c.saturation);
+  }
   return out;
 }
 
@@ -176,7 +180,7 @@ const Sensors::State& Sensors::measure(double t, const State& x) {
     Vec4 q = truth_at(sample_time(ac, ai)).segment<4>(9);
     if (ac.noise_std > 0.0 || ac.limited()) {
       Vec3 eta = model::quaternion_to_euler(q) + draw3(ac.noise_std);
-      if (ac.limited()) eta = limit(ac, eta);
+      if (ac.limited()) eta = limit(ac, eta, 2);
       q = model::euler_to_quaternion(eta);
       if (q.dot(reading_.segment<4>(9)) < 0.0) q = -q;
     }
@@ -190,7 +194,7 @@ const Sensors::State& Sensors::measure(double t, const State& x) {
   const long ri = latest_index(rc, t);
   if (ri >= 0 && ri > rates_index_) {
     const Vec3 w = truth_at(sample_time(rc, ri)).segment<3>(6) + draw3(rc.noise_std);
-    reading_.segment<3>(6) = rc.limited() ? limit(rc, w) : w;
+    reading_.segment<3>(6) = rc.limited() ? limit(rc, w, 3) : w;
     rates_index_ = ri;
   } else if (ri < 0) {
     rates_index_ = -1;

@@ -22,7 +22,8 @@ struct SensorChannel {
   double rate = 0.0;       // samples per second; 0: one sample at every control sample
   double noise_std = 0.0;  // standard deviation of white noise on each component (0: none)
   // Attitude and body rates only: a constant bias on each component, and the sensor's range:
-  // readings beyond +-saturation read +-saturation (a gyro at its full scale).
+  // readings beyond +-saturation read +-saturation (a gyro at its full scale; of the attitude,
+  // roll and pitch only).
   std::array<double, 3> bias{};
   double saturation = std::numeric_limits<double>::infinity();
   bool limited() const { return bias[0] != 0.0 || bias[1] != 0.0 || bias[2] != 0.0 || std::isfinite(saturation); }

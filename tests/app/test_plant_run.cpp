@@ -71,6 +71,8 @@ TEST(PlantRun, RotorLagShowsInTheTraceThrusts) {
   ASSERT_EQ(h[23], "u1_cmd");
   // The thrust follows the (clipped) command of the sample before through the lag: over one
   // 1 ms sample, T_k+1 - T_k = (1 - exp(-dt / tau)) (c_k - T_k) exactly for a held c_k.
+  const json s = json::parse(read_file(dir / "out/summary.json"));
+  const double u_min = s["scenario"]["plant"]["u_min"].get<double>(), u_max = s["scenario"]["plant"]["u_max"].get<double>();
   const double a = 1.0 - std::exp(-1e-3 / 0.03);
   int checked = 0;
   double largest_gap = 0.0;
@@ -78,7 +80,7 @@ TEST(PlantRun, RotorLagShowsInTheTraceThrusts) {
     for (int i = 0; i < 5; ++i) {  // rotor 6 is stopped
       const double T = std::stod(rows[k][17 + static_cast<std::size_t>(i)]);
       const double T_next = std::stod(rows[k + 1][17 + static_cast<std::size_t>(i)]);
-      const double c = std::clamp(std::stod(rows[k][23 + static_cast<std::size_t>(i)]), 0.1046, 6.0);
+      const double c = std::clamp(std::stod(rows[k][23 + static_cast<std::size_t>(i)]), u_min, u_max);
       ASSERT_NEAR(T_next - T, a * (c - T), 1e-6 * (1.0 + std::abs(c - T))) << "row " << k << " rotor " << i + 1;
       largest_gap = std::max(largest_gap, std::abs(c - T));
       ++checked;
@@ -86,8 +88,21 @@ TEST(PlantRun, RotorLagShowsInTheTraceThrusts) {
   }
   EXPECT_GT(checked, 9000);
   EXPECT_GT(largest_gap, 0.05);  // the lag is visible
-  const json s = json::parse(read_file(dir / "out/summary.json"));
   EXPECT_NE(s["trace"]["row_semantics"].get<std::string>().find("rotor lag"), std::string::npos);
+}
+
+TEST(PlantRun, EfficiencyScalesTheTraceThrustsAndSaysSo) {
+  const auto dir = scratch_dir();
+  const CliResult r = run_in(dir, case1(R"(, "plant": {"efficiency": [0.8, 1, 1, 1, 1, 1]})"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto rows = read_csv_cells(dir / "out/trace.csv");
+  for (std::size_t k = 1; k < rows.size(); k += 97) {
+    const double c = std::clamp(std::stod(rows[k][23]), 0.1046, 6.0);
+    ASSERT_NEAR(std::stod(rows[k][17]), 0.8 * c, 1e-12) << "row " << k;
+    ASSERT_NEAR(std::stod(rows[k][18]), std::clamp(std::stod(rows[k][24]), 0.1046, 6.0), 1e-12) << "row " << k;
+  }
+  const json s = json::parse(read_file(dir / "out/summary.json"));
+  EXPECT_NE(s["trace"]["row_semantics"].get<std::string>().find("efficiency"), std::string::npos);
 }
 
 TEST(PlantRun, DisturbanceHasItsColumnsAndIsSeeded) {

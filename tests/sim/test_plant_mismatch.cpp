@@ -29,9 +29,11 @@ State tumbling() {
   return x;
 }
 
-TEST(PlantMismatch, IdealSettingsAreBitIdenticalToTheAirframePlant) {
-  // The old plant (an airframe) and PlantSettings::ideal take the same path: no lag state, no
-  // disturbance, efficiency 1, no projection.
+TEST(PlantMismatch, TheAirframePlantIsTheIdealPlantSettings) {
+  // A refactoring guard: the airframe constructor every caller before /plant used and
+  // PlantSettings::ideal give the same plant (no lag state, no disturbance, efficiency 1, no
+  // projection). That both equal the plant before issue 16 was checked by running every shipped
+  // scenario with both binaries (results/robustness/README.md).
   const model::Airframe a;
   CvodePlant old_plant(a, {}, 0.0, tumbling());
   CvodePlant new_plant(PlantSettings::ideal(a.parameters()), {}, 0.0, tumbling());
@@ -277,9 +279,24 @@ TEST(SensorLimits, AttitudeSaturationClipsTheEulerAngles) {
   s.attitude.saturation = 0.5;  // [rad]
   Sensors sensors(s, 1e-3);
   State x = level_at_rest();
-  x.segment<4>(9) = model::euler_to_quaternion(Vec3(0.8, -0.2, 0.3));
+  // Roll beyond the range is clipped; a heading beyond it is not (a spinning vehicle's yaw
+  // sweeps through +-pi).
+  x.segment<4>(9) = model::euler_to_quaternion(Vec3(0.8, -0.2, 2.5));
   const Vec3 eta = model::quaternion_to_euler(sensors.measure(0.0, x).segment<4>(9));
-  EXPECT_NEAR((eta - Vec3(0.5, -0.2, 0.3)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((eta - Vec3(0.5, -0.2, 2.5)).norm(), 0.0, 1e-12);
+}
+
+TEST(Disturbances, NoiseIsNotTheSensorsNoiseForTheSameSeed) {
+  // Both seeds default to 1: with one stream the position error would carry the coming gust.
+  DisturbanceSettings d;
+  d.force_noise_std = 1.0;
+  d.seed = 1;
+  Disturbances g(d, 1e-3);
+  NormalNoise sensors_stream(1), own_stream(1 ^ Disturbances::kStream);
+  g.next();
+  const double s1 = sensors_stream(), o1 = own_stream(), o2 = own_stream(), o3 = own_stream();
+  EXPECT_NE(g.force()[0], s1);
+  EXPECT_EQ(g.force(), Vec3(o1, o2, o3));
 }
 
 }  // namespace
