@@ -42,9 +42,9 @@ std::string explain(int flag) {
 }  // namespace
 
 struct CvodePlant::Impl {
-  model::QuaternionModel model;  // of the true airframe
+  model::Airframe airframe;      // the true one (scales applied)
+  model::QuaternionModel model;  // of it
   double inverse_mass;
-  Mat3 inertia_inverse;
   Thrusts efficiency;
   bool lag;                  // six thrust states after the 13 of (8)
   double inverse_tau = 0.0;  // 1 / tau
@@ -64,9 +64,9 @@ struct CvodePlant::Impl {
   bool must_reinit = false;  // y was changed outside CVODE (projection)
 
   explicit Impl(const PlantSettings& p)
-      : model(model::Airframe(p.true_airframe())),
-        inverse_mass(1.0 / p.true_airframe().mass),
-        inertia_inverse(model::Airframe(p.true_airframe()).inertia_inverse()),
+      : airframe(p.true_airframe()),
+        model(airframe),
+        inverse_mass(1.0 / airframe.mass()),
         efficiency(Eigen::Map<const Thrusts>(p.efficiency.data())),
         lag(p.has_rotor_lag()),
         inverse_tau(lag ? 1.0 / p.rotors.time_constant : 0.0),
@@ -81,12 +81,11 @@ struct CvodePlant::Impl {
     Eigen::Map<const State> x(y);
     if (!x.allFinite()) return -1;
     const Thrusts thrust = self->lag ? Thrusts(Eigen::Map<const Thrusts>(y + model::QuaternionModel::nx)) : self->set;
-    if (!thrust.allFinite()) return -1;
     State out;
     self->model.f(x, thrust, out);
     if (self->disturbed) {
       out.segment<3>(3) += self->inverse_mass * self->force;
-      out.segment<3>(6) += self->inertia_inverse * self->torque;
+      out.segment<3>(6) += self->airframe.inertia_inverse() * self->torque;
     }
     Eigen::Map<State>{dy} = out;
     if (self->lag) {
