@@ -15,8 +15,8 @@
 #include "app/commands.hpp"
 #include "app/exit_codes.hpp"
 #include "equilibrium/dynamic_equilibrium.hpp"
-#include "io/json_reader.hpp"
-#include "io/scenario.hpp"
+#include "io/equilibrium_request.hpp"
+#include "io/errors.hpp"
 #include "model/airframe.hpp"
 #include "model/errors.hpp"
 #include "model/rotors.hpp"
@@ -26,111 +26,13 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-/// Bad input, already phrased for the user (file, JSON path, what is wrong).
-struct InputError {
-  std::string message;
-};
-
-// An airframe file: the same strict reader as a scenario's /airframe section (io/scenario.hpp).
-model::AirframeParameters read_airframe_file(const std::string& file, bool& has_u_max) {
-  try {
-    const nlohmann::json j = io::read_json_file(file);
-    has_u_max = j.is_object() && j.contains("u_max");
-    return io::parse_airframe(j, file, "");
-  } catch (const io::InputError& e) {
-    throw InputError{e.what()};
-  }
-}
-
-std::vector<int> parse_rotor_list(const std::string& text) {
-  if (text == "none") return {};
-  std::vector<int> rotors;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    std::size_t used = 0;
-    int r = 0;
-    try {
-      r = std::stoi(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (item.empty() || used != item.size()) {
-      throw InputError{"--stopped: expected a comma-separated list of rotor numbers 1..6 (e.g. 1,6), got '" +
-                       text + "'"};
-    }
-    rotors.push_back(r);
-  }
-  return rotors;
-}
-
 struct Options {
-  std::optional<int> failure_case;
+  io::EquilibriumRequest request;
   std::string stopped;
-  bool stopped_given = false;
-  std::string airframe_file;
-  std::optional<double> u_max;
-  std::string drag = "omega3";
-  int starts = equilibrium::Settings{}.starts;
   bool json = false;
 };
 
 double deg(double rad) { return rad * 180.0 / kPi; }
-
-// Arrays built element by element: GCC 12 warns (-Warray-bounds, a false positive) on nlohmann's
-// initializer-list constructors at -O3.
-template <class V>
-nlohmann::json json_array(const V& v) {
-  nlohmann::json a = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
-  return a;
-}
-
-nlohmann::json to_json(const equilibrium::Result& r, const model::RotorFailure& f, const model::Airframe& a,
-                       const equilibrium::Settings& s, const std::string& u_max_source) {
-  nlohmann::json j;
-  j["status"] = equilibrium::to_string(r.status);
-  j["message"] = r.message;
-  j["stopped_rotors"] = f.stopped_rotors();
-  j["paper_case"] = f.matching_paper_case();
-  j["drag"] = equilibrium::to_string(s.drag);
-  j["u_min"] = a.u_min();
-  j["u_max"] = a.u_max();
-  j["u_max_source"] = u_max_source;
-  j["u_mean"] = r.u_mean;
-  j["phi"] = r.phi;
-  j["theta"] = r.theta;
-  j["phi_deg"] = deg(r.phi);
-  j["theta_deg"] = deg(r.theta);
-  j["tilt"] = r.tilt;
-  j["psi_dot"] = r.psi_dot;
-  j["body_rates"] = json_array(r.body_rates);
-  j["w3bar"] = r.w3bar;
-  j["thrusts"] = json_array(r.thrusts);
-  j["j_de"] = r.j_de;
-  j["residual_b16"] = json_array(r.residual_b16);
-  j["residual_b17"] = r.residual_b17;
-  j["starts_run"] = r.starts_run;
-  j["starts_converged"] = r.starts_converged;
-  nlohmann::json minima = nlohmann::json::array();
-  for (const auto& m : r.local_minima) {
-    nlohmann::json mj = nlohmann::json::object();
-    mj["phi"] = m.phi;
-    mj["theta"] = m.theta;
-    mj["psi_dot"] = m.psi_dot;
-    mj["w3bar"] = m.w3bar;
-    mj["j_de"] = m.j_de;
-    mj["hits"] = m.hits;
-    minima.push_back(mj);
-  }
-  j["local_minima"] = minima;
-  j["static_hover_feasible"] = r.static_hover_feasible;
-  if (r.static_hover_feasible) {
-    j["static_hover_thrusts"] = json_array(r.static_hover_thrusts);
-    j["static_hover_j_de"] = r.static_hover_j_de;
-  }
-  return j;
-}
 
 void print_table(std::ostream& os, const equilibrium::Result& r, const model::RotorFailure& f,
                  const model::Airframe& a, const equilibrium::Settings& s, const std::string& u_max_source) {
@@ -185,64 +87,20 @@ void print_table(std::ostream& os, const equilibrium::Result& r, const model::Ro
 
 int run_equilibrium(const Options& o, std::ostream& out, std::ostream& err) {
   try {
-    if (o.failure_case.has_value() == o.stopped_given) {
-      throw InputError{"give exactly one of --case N or --stopped LIST"};
-    }
-    model::RotorFailure failure;
-    try {
-      failure = o.failure_case ? model::RotorFailure::paper_case(*o.failure_case)
-                               : model::RotorFailure::stopped(parse_rotor_list(o.stopped));
-    } catch (const ParameterError& e) {
-      throw InputError{std::string(o.failure_case ? "--case" : "--stopped") + ": " + e.what()};
-    }
-    model::AirframeParameters p;
-    // The paper flies cases 1-3 with u_max = 6 N and cases 4-7 with 12 N (Sec. 4.1).
-    const int pc = failure.matching_paper_case();
-    std::string u_max_source = "paper Sec. 4.1, cases 1-3 and six rotors";
-    p.u_max = 6.0;
-    if (pc >= 4) {
-      p.u_max = 12.0;
-      u_max_source = "paper Sec. 4.1, cases 4-7";
-    }
-    if (!o.airframe_file.empty()) {
-      const std::string& file = o.airframe_file;
-      const double paper_u_max = p.u_max;
-      bool has_u_max = false;
-      p = read_airframe_file(file, has_u_max);
-      if (has_u_max) u_max_source = "airframe file";
-      else p.u_max = paper_u_max;
-      try {
-        model::Airframe check(p);
-      } catch (const ParameterError& e) {
-        throw InputError{file + ": " + (e.field().empty() ? "/" : e.field()) + ": " + e.what()};
-      }
-    }
-    if (o.u_max) {
-      p.u_max = *o.u_max;
-      u_max_source = "--u-max";
-    }
-    std::unique_ptr<model::Airframe> airframe;
-    try {
-      airframe = std::make_unique<model::Airframe>(p);
-    } catch (const ParameterError& e) {
-      throw InputError{"--u-max: " + std::string(e.what())};
-    }
-    equilibrium::Settings s;
-    s.drag = o.drag == "psidot" ? equilibrium::DragForm::euler_psi_dot : equilibrium::DragForm::yaw_rate_w3;
-    s.starts = o.starts;
-    const equilibrium::Result r = equilibrium::solve_dynamic_equilibrium(*airframe, failure, s);
+    const io::EquilibriumReport rep = io::solve_equilibrium(o.request);
+    const model::Airframe airframe(rep.airframe);
     if (o.json) {
-      out << to_json(r, failure, *airframe, s, u_max_source).dump(2) << "\n";
+      out << io::to_json(rep).dump(2) << "\n";
     } else {
-      print_table(out, r, failure, *airframe, s, u_max_source);
+      print_table(out, rep.result, rep.failure, airframe, rep.settings, rep.u_max_source);
     }
-    if (r.status == equilibrium::Status::no_equilibrium_within_bounds) {
-      err << "hexmpc equilibrium: " << r.message << "\n";
+    if (rep.result.status == equilibrium::Status::no_equilibrium_within_bounds) {
+      err << "hexmpc equilibrium: " << rep.result.message << "\n";
       return kExitNoSolution;
     }
     return kExitOk;
-  } catch (const InputError& e) {
-    err << "hexmpc equilibrium: " << e.message << "\n";
+  } catch (const io::InputError& e) {
+    err << "hexmpc equilibrium: " << e.what() << "\n";
     return kExitBadInput;
   }
 }
@@ -256,26 +114,33 @@ void add_equilibrium_command(CLI::App& app, CommandContext& ctx) {
       "Solve the dynamic equilibrium of Appendix B (B.15)-(B.18) for a set of stopped rotors and print the "
       "yaw-rate reference w3bar of Eq. (22)");
   auto* case_opt = sub->add_option_function<int>(
-                          "--case", [opts](const int& c) { opts->failure_case = c; },
+                          "--case", [opts](const int& c) { opts->request.failure_case = c; },
                           "Paper failure case 1..7 (Sec. 2.2); 0 = all six rotors work")
                        ->check(CLI::Range(0, 7));
   auto* stopped_opt = sub->add_option("--stopped", opts->stopped, "Stopped rotors, e.g. 1,6 ('none' for six)");
   case_opt->excludes(stopped_opt);
-  sub->add_option("--airframe", opts->airframe_file,
+  sub->add_option("--airframe", opts->request.airframe_file,
                   "JSON object with airframe fields (mass, gravity, arm_length, rotor_coefficient, "
                   "drag_coefficient, u_min, u_max, inertia as a 3x3 array); default Table 4")
       ->check(CLI::ExistingFile);
   sub->add_option_function<double>(
-      "--u-max", [opts](const double& v) { opts->u_max = v; },
+      "--u-max", [opts](const double& v) { opts->request.u_max = v; },
       "Upper thrust bound [N]; default 12 for cases 4-7, 6 otherwise (Sec. 4.1), or the airframe file's");
-  sub->add_option("--drag", opts->drag, "Yaw drag in (B.16): omega3 = -gamma w3 as in Eq. (8), psidot = as printed")
+  sub->add_option("--drag", opts->request.drag, "Yaw drag in (B.16): omega3 = -gamma w3 as in Eq. (8), psidot = as printed")
       ->check(CLI::IsMember({"omega3", "psidot"}));
-  sub->add_option("--starts", opts->starts, "Number of starting points of the multi-start search")
+  sub->add_option("--starts", opts->request.starts, "Number of starting points of the multi-start search")
       ->check(CLI::PositiveNumber);
   sub->add_flag("--json", opts->json, "Print the result as JSON");
   sub->callback([&ctx, opts, sub] {
-    opts->stopped_given = sub->count("--stopped") > 0;
-    ctx.action = [&ctx, opts] { return run_equilibrium(*opts, ctx.out, ctx.err); };
+    ctx.action = [&ctx, opts, given = sub->count("--stopped") > 0] {
+      try {
+        if (given) opts->request.stopped = io::parse_rotor_list(opts->stopped);
+      } catch (const io::InputError& e) {
+        ctx.err << "hexmpc equilibrium: " << e.what() << "\n";
+        return static_cast<int>(kExitBadInput);
+      }
+      return run_equilibrium(*opts, ctx.out, ctx.err);
+    };
   });
 }
 

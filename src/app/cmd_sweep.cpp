@@ -26,22 +26,6 @@ struct SweepArgs {
   bool list = false, quiet = false, allow_large = false;
 };
 
-// "" or why the sweep is refused: too many runs, too many trace bytes for --traces all/failed
-// (failed counted as if every run failed), or too much memory for the runs in parallel.
-std::string check_sweep_limits(const std::vector<const batch::RunSpec*>& runs, batch::TraceMode traces, unsigned jobs,
-                               bool allow_large) {
-  double trace_bytes = 0, largest_memory = 0;
-  for (const auto* r : runs) {
-    const io::ResourceEstimate e = io::estimate_run(r->scenario, traces != batch::TraceMode::none);
-    const std::string refused = io::check_run(r->scenario, e, {}, allow_large);
-    if (!refused.empty()) return "run " + r->id + ": " + refused;
-    trace_bytes += e.trace_bytes;
-    largest_memory = std::max(largest_memory, e.memory_bytes);
-  }
-  const double parallel = static_cast<double>(std::min<std::size_t>(std::max(1u, jobs), std::max<std::size_t>(1, runs.size())));
-  return io::check_sweep(static_cast<double>(runs.size()), trace_bytes, largest_memory * parallel, {}, allow_large);
-}
-
 // "K/N" with 1 <= K <= N; empty: from SLURM_ARRAY_TASK_ID / _COUNT (/ _MIN) when set, else 1/1.
 bool parse_shard(const std::string& text, int& k, int& n, std::string& error) {
   std::string s = text;
@@ -144,7 +128,7 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
           ctx.err << "hexmpc sweep: " << err.what() << "\n";
           return kExitBadInput;
         }
-        if (const std::string refused = check_sweep_limits(selected, o.traces, o.jobs, args->allow_large); !refused.empty()) {
+        if (const std::string refused = batch::check_sweep_limits(selected, o.traces, o.jobs, args->allow_large); !refused.empty()) {
           ctx.err << "hexmpc sweep: " << args->spec << ": refused: " << refused << "\n";
           return kExitBadInput;
         }

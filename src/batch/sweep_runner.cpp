@@ -1,5 +1,6 @@
 #include "batch/sweep_runner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <mutex>
@@ -10,6 +11,7 @@
 #include "batch/thread_pool.hpp"
 #include "io/atomic_file.hpp"
 #include "io/errors.hpp"
+#include "io/resource_limits.hpp"
 #include "io/run_scenario.hpp"
 
 namespace hexmpc::batch {
@@ -141,6 +143,20 @@ SweepReport run_sweep(const SweepSpec& spec, const Expansion& e, const SweepOpti
   show_progress(true);
   rep.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   return rep;
+}
+
+std::string check_sweep_limits(const std::vector<const RunSpec*>& runs, TraceMode traces, unsigned jobs,
+                               bool allow_large) {
+  double trace_bytes = 0, largest_memory = 0;
+  for (const auto* r : runs) {
+    const io::ResourceEstimate e = io::estimate_run(r->scenario, traces != TraceMode::none);
+    const std::string refused = io::check_run(r->scenario, e, {}, allow_large);
+    if (!refused.empty()) return "run " + r->id + ": " + refused;
+    trace_bytes += e.trace_bytes;
+    largest_memory = std::max(largest_memory, e.memory_bytes);
+  }
+  const double parallel = static_cast<double>(std::min<std::size_t>(std::max(1u, jobs), std::max<std::size_t>(1, runs.size())));
+  return io::check_sweep(static_cast<double>(runs.size()), trace_bytes, largest_memory * parallel, {}, allow_large);
 }
 
 }  // namespace hexmpc::batch

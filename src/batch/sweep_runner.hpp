@@ -45,6 +45,10 @@ struct SweepReport {
 /// Throws io::InputError for an id that is not in the sweep.
 std::vector<const RunSpec*> select_runs(const Expansion& e, int k, int n, const std::vector<std::string>& only_ids);
 
+/// "" or why the runs are refused (README: Limits): too many runs, too many trace bytes for
+/// `traces` (failed counted as if every run failed), or too much memory for `jobs` runs at once.
+std::string check_sweep_limits(const std::vector<const RunSpec*>& runs, TraceMode traces, unsigned jobs, bool allow_large);
+
 /// Throws io::OutputError (results file, directories) or io::InputError (a foreign results file).
 SweepReport run_sweep(const SweepSpec& spec, const Expansion& e, const SweepOptions& options);
 

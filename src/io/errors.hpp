@@ -19,7 +19,7 @@ class InputError : public std::runtime_error {
   static std::string compose(const std::string& f, const std::string& p, const std::string& m) {
     std::string s = f;
     if (!p.empty()) s += (s.empty() ? "" : ": ") + p;
-    return s + ": " + m;
+    return s.empty() ? m : s + ": " + m;
   }
   std::string file_, path_, message_;
 };

@@ -18,6 +18,17 @@ std::string escape_pointer_token(const std::string& s) {
   return out;
 }
 
+// A number as text: dump() writes NaN and infinities as null (they come only from a document built
+// in memory, e.g. a Python dict; a file cannot hold them).
+std::string number_text(const json& v) {
+  if (v.is_number_float()) {
+    const double d = v.get<double>();
+    if (std::isnan(d)) return "NaN";
+    if (std::isinf(d)) return d > 0 ? "inf" : "-inf";
+  }
+  return v.dump();
+}
+
 }  // namespace
 
 json parse_json_strict(const std::string& text, const std::string& file) {
@@ -102,7 +113,7 @@ std::string describe(const json& v) {
     case json::value_t::string: return "the string " + v.dump(-1, ' ', false, json::error_handler_t::replace);
     case json::value_t::number_integer:
     case json::value_t::number_unsigned:
-    case json::value_t::number_float: return "the number " + v.dump();
+    case json::value_t::number_float: return "the number " + number_text(v);
     case json::value_t::object: return "an object";
     case json::value_t::array: return "an array of " + std::to_string(v.size());
     default: return "an unsupported value";
@@ -112,7 +123,7 @@ std::string describe(const json& v) {
 double finite_number(const json& v, const std::string& file, const std::string& path) {
   if (!v.is_number()) throw InputError(file, path, "expected a number, got " + describe(v));
   const double d = v.get<double>();
-  if (!std::isfinite(d)) throw InputError(file, path, "expected a finite number, got " + v.dump());
+  if (!std::isfinite(d)) throw InputError(file, path, "expected a finite number, got " + number_text(v));
   return d;
 }
 

@@ -25,6 +25,23 @@ std::string row_semantics(const sim::PlantSettings& p) {
   return "row k: state at t_k; applied thrusts u1..u6 act over [t_k, t_k+1)";
 }
 
+/// The trace to a file and to memory at once.
+class TeeTrace final : public sim::TraceSink {
+ public:
+  TeeTrace(sim::TraceSink& a, sim::TraceSink& b) : a_(a), b_(b) {}
+  void begin(const std::vector<std::string>& columns) override {
+    a_.begin(columns);
+    b_.begin(columns);
+  }
+  void row(const double* values, std::size_t count) override {
+    a_.row(values, count);
+    b_.row(values, count);
+  }
+
+ private:
+  sim::TraceSink &a_, &b_;
+};
+
 }  // namespace
 
 RunReport run_scenario(const Scenario& s, const RunOptions& opt) {
@@ -37,6 +54,10 @@ RunReport run_scenario(const Scenario& s, const RunOptions& opt) {
     rep.trace_file = *opt.out_dir / "trace.csv";
     trace = std::make_unique<CsvTrace>(rep.trace_file, s.output.trace_every);
   }
+  TraceBuffer* memory = s.output.trace ? opt.memory_trace : nullptr;
+  std::optional<TeeTrace> tee;
+  if (trace && memory) tee.emplace(*trace, *memory);
+  sim::TraceSink* sink = tee ? static_cast<sim::TraceSink*>(&*tee) : trace ? static_cast<sim::TraceSink*>(trace.get()) : memory;
 
   const auto eq = failure_equilibrium(s);  // one Appendix B solve for the warnings and Eq. (22)
   rep.warnings = feasibility_warnings(s, eq);
@@ -52,8 +73,8 @@ RunReport run_scenario(const Scenario& s, const RunOptions& opt) {
   if (has_in_flight_failure(s)) loop.windows = failure_windows(s);
 
   const auto t0 = std::chrono::steady_clock::now();
-  rep.record = sim::run_closed_loop(s.plant, actuators, *controller, s.initial_state.x, loop, ref,
-                                    trace.get(), opt.interrupt);
+  rep.record = sim::run_closed_loop(s.plant, actuators, *controller, s.initial_state.x, loop, ref, sink,
+                                    opt.interrupt);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   bool recovered = false;
@@ -61,9 +82,11 @@ RunReport run_scenario(const Scenario& s, const RunOptions& opt) {
   rep.status = verdict(s, rep.record, recovered);
   rep.update_us = update_times(*controller);
   json j = run_summary({s, rep.record, *controller, yaw, rep.status, recovery, wall, rep.warnings, rep.update_us});
-  if (write_trace) {
-    trace->commit();
-    j["trace"] = {{"file", rep.trace_file.filename().string()}, {"rows", trace->rows_written()},
+  if (memory) memory->finish();
+  if (write_trace) trace->commit();
+  if (write_trace || memory) {
+    j["trace"] = {{"file", write_trace ? json(rep.trace_file.filename().string()) : json(nullptr)},
+                  {"rows", write_trace ? trace->rows_written() : memory->rows_kept()},
                   {"every", s.output.trace_every}, {"columns", sim::trace_columns(*controller, s.simulation.sensors, s.plant.disturbance.active())},
                   {"row_semantics", row_semantics(s.plant)}};
   }

@@ -14,6 +14,7 @@
 #include "io/recovery_judge.hpp"
 #include "io/scenario.hpp"
 #include "io/summary_writer.hpp"
+#include "io/trace_rows.hpp"
 #include "sim/closed_loop.hpp"
 
 namespace hexmpc::io {
@@ -21,6 +22,7 @@ namespace hexmpc::io {
 struct RunOptions {
   std::optional<std::filesystem::path> out_dir;  // none: run without writing files
   bool write_trace = true;                       // overridden off by output.trace = false
+  TraceBuffer* memory_trace = nullptr;           // also keeps the trace in memory (the Python module)
   const std::atomic<bool>* interrupt = nullptr;
 };
 
@@ -33,7 +35,8 @@ struct RunReport {
   std::vector<std::string> warnings;  // feasibility_warnings(), also in the summary's "warnings"
 };
 
-/// Runs it. Throws OutputError if the files cannot be written; numerical failures are statuses.
+/// Runs it. The summary's "trace" block describes the trace file, or the memory trace when no
+/// file is written ("file": null). Throws OutputError if the files cannot be written; numerical failures are statuses.
 RunReport run_scenario(const Scenario& s, const RunOptions& options);
 
 }  // namespace hexmpc::io

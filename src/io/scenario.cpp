@@ -574,9 +574,13 @@ void apply_override(json& doc, const std::string& assignment, const std::string&
 }
 
 Scenario load_scenario(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
-  json doc = read_json_file(file);
-  for (const auto& o : overrides) apply_override(doc, o, file.string());
-  return parse_scenario(doc, file.string(), file.parent_path());
+  return load_scenario(read_json_file(file), file.string(), file.parent_path(), overrides);
+}
+
+Scenario load_scenario(json doc, const std::string& file, const std::filesystem::path& base_dir,
+                       const std::vector<std::string>& overrides) {
+  for (const auto& o : overrides) apply_override(doc, o, file);
+  return parse_scenario(doc, file, base_dir);
 }
 
 }  // namespace hexmpc::io

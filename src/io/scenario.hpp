@@ -143,6 +143,10 @@ struct Scenario {
 /// Loads and validates a scenario file after applying `--set /json/pointer=VALUE` overrides.
 /// Throws InputError naming the file, the JSON path and what was expected.
 Scenario load_scenario(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
+/// The same for a document already in memory (the Python module's dict), named `file` in messages;
+/// relative paths inside it resolve against `base_dir`.
+Scenario load_scenario(nlohmann::json doc, const std::string& file, const std::filesystem::path& base_dir,
+                       const std::vector<std::string>& overrides = {});
 
 /// How a document is read:
 ///  - file: a scenario as written by a user (every shipped config);

@@ -10,7 +10,7 @@ void append_number(std::string& out, double v) {
   out.append(buf, r.ptr);
 }
 
-CsvTrace::CsvTrace(const std::filesystem::path& file, int every) : file_(file), every_(every < 1 ? 1 : every) {}
+CsvTrace::CsvTrace(const std::filesystem::path& file, int every) : DecimatedTrace(every), file_(file) {}
 
 void CsvTrace::begin(const std::vector<std::string>& columns) {
   std::string h;
@@ -18,7 +18,7 @@ void CsvTrace::begin(const std::vector<std::string>& columns) {
   file_.stream() << h << '\n';
 }
 
-void CsvTrace::write(const double* values, std::size_t count) {
+void CsvTrace::keep(const double* values, std::size_t count) {
   line_.clear();
   for (std::size_t i = 0; i < count; ++i) {
     if (i) line_.push_back(',');
@@ -26,22 +26,10 @@ void CsvTrace::write(const double* values, std::size_t count) {
   }
   line_.push_back('\n');
   file_.stream() << line_;
-  ++rows_written_;
-}
-
-void CsvTrace::row(const double* values, std::size_t count) {
-  if (seen_++ % every_ == 0) {
-    write(values, count);
-    last_written_ = true;
-  } else {
-    last_.assign(values, values + count);
-    last_written_ = false;
-  }
 }
 
 void CsvTrace::commit() {
-  if (!last_written_) write(last_.data(), last_.size());
-  last_written_ = true;
+  finish();
   file_.commit();
 }
 

@@ -5,27 +5,22 @@
 #include <string>
 
 #include "io/atomic_file.hpp"
-#include "sim/closed_loop.hpp"
+#include "io/trace_rows.hpp"
 
 namespace hexmpc::io {
 
-class CsvTrace final : public sim::TraceSink {
+class CsvTrace final : public DecimatedTrace {
  public:
   /// Writes every `every`-th row; the last row passed before commit() is always written.
   CsvTrace(const std::filesystem::path& file, int every = 1);
   void begin(const std::vector<std::string>& columns) override;
-  void row(const double* values, std::size_t count) override;
   /// Writes the held last row if it was skipped, then renames the file into place.
   void commit();
-  long rows_written() const { return rows_written_; }
+  long rows_written() const { return rows_kept(); }
 
  private:
-  void write(const double* values, std::size_t count);
+  void keep(const double* values, std::size_t count) override;
   AtomicFile file_;
-  int every_;
-  long seen_ = 0, rows_written_ = 0;
-  std::vector<double> last_;
-  bool last_written_ = true;
   std::string line_;
 };
 
