@@ -14,6 +14,8 @@ option(HEXMPC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(HEXMPC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HEXMPC_BUILD_BENCH "Build the Google Benchmark microbenchmarks" ON)
 option(HEXMPC_FUZZ "Build the libFuzzer target hexmpc_fuzz_scenario, everything with ASan and UBSan (clang only)" OFF)
+option(HEXMPC_BUILD_PYTHON
+  "Build the Python module hexmpc when pybind11-dev, pybind11-json-dev, python3-dev and python3-numpy are found (off under the sanitizers)" ON)
 set(HEXMPC_MARCH "" CACHE STRING
   "Target CPU for -march= (e.g. native, x86-64-v3); empty: the compiler's portable default. The binary then runs only on such CPUs")
 
@@ -32,6 +34,15 @@ else()
 endif()
 
 add_compile_options(-Wall -Wextra)
+# Position-independent code everywhere, so the installed libraries link into shared objects (the
+# Python module, a ROS plugin). Without semantic interposition GCC optimises across the
+# functions of a library as it does for an executable (Debian's compilers build PIE by default).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+string(APPEND HEXMPC_EXTRA_FLAGS " -fPIC")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-fno-semantic-interposition)
+  string(APPEND HEXMPC_EXTRA_FLAGS " -fno-semantic-interposition")
+endif()
 string(TOUPPER "${CMAKE_BUILD_TYPE}" HEXMPC_BUILD_TYPE_UPPER)
 set(HEXMPC_EXTRA_FLAGS "-Wall -Wextra")
 if(NOT HEXMPC_MARCH STREQUAL "")
@@ -81,7 +92,9 @@ foreach(layer IN LISTS HEXMPC_LAYERS)
   file(GLOB layer_sources CONFIGURE_DEPENDS src/${layer}/*.cpp)
   list(FILTER layer_sources EXCLUDE REGEX ".*/app/main\\.cpp$")
   add_library(hexmpc_${layer} STATIC ${layer_sources})
-  target_include_directories(hexmpc_${layer} PUBLIC ${include_root})
+  # Installed, the headers sit in include/hexmpc/<layer>/ (cmake/install.cmake).
+  target_include_directories(hexmpc_${layer} PUBLIC $<BUILD_INTERFACE:${include_root}> $<INSTALL_INTERFACE:include/hexmpc>)
+  set_target_properties(hexmpc_${layer} PROPERTIES EXPORT_NAME ${layer})
   if(HEXMPC_PREVIOUS_LAYER)
     target_link_libraries(hexmpc_${layer} PUBLIC hexmpc_${HEXMPC_PREVIOUS_LAYER})
   endif()
@@ -91,6 +104,10 @@ endforeach()
 # for every layer alike (on the lowest).
 target_compile_definitions(hexmpc_model PUBLIC JSON_DIAGNOSTICS=1)
 target_link_libraries(hexmpc_model PUBLIC Eigen3::Eigen)
+# An instrumented library needs the sanitizers' runtime wherever it is linked (also when installed).
+if(HEXMPC_SANITIZE OR HEXMPC_FUZZ)
+  target_link_options(hexmpc_model INTERFACE -fsanitize=address,undefined)
+endif()
 target_link_libraries(hexmpc_equilibrium PUBLIC NLopt::nlopt)
 target_link_libraries(hexmpc_sim PUBLIC ${HEXMPC_CVODE})
 target_link_libraries(hexmpc_io PUBLIC nlohmann_json::nlohmann_json)
@@ -102,9 +119,12 @@ target_compile_definitions(hexmpc_io PUBLIC
 target_link_libraries(hexmpc_batch PUBLIC Threads::Threads)
 target_link_libraries(hexmpc_app PUBLIC CLI11::CLI11)
 target_compile_definitions(hexmpc_app PRIVATE HEXMPC_SOURCE_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")  # run --plot
-# Everything below app/, for the microbenchmarks, the fuzz target and the tests that need no CLI.
+# Everything below app/, for the microbenchmarks, the fuzz target, the Python module and the tests
+# that need no CLI; installed as hexmpc::core (find_package(hexmpc)).
 add_library(hexmpc_core INTERFACE)
 target_link_libraries(hexmpc_core INTERFACE hexmpc_batch)
+set_target_properties(hexmpc_core PROPERTIES EXPORT_NAME core)
+add_library(hexmpc::core ALIAS hexmpc_core)
 
 # GCC 12-14 at -O3 report false -Warray-bounds positives inside nlohmann-json's set_parents() when
 # JSON_DIAGNOSTICS is on (nlohmann/json issues 3808 and 4819; fixed in GCC 15). Silence exactly
@@ -132,6 +152,7 @@ if(HEXMPC_BUILD_TESTS)
   # Eigen's malloc check in its own instantiations, and in a shared binary the linker may keep
   # another test's unchecked copy of the same template (its positive control catches that).
   list(FILTER HEXMPC_TEST_SOURCES EXCLUDE REGEX ".*/test_cgmres_no_malloc\\.cpp$")
+  list(FILTER HEXMPC_TEST_SOURCES EXCLUDE REGEX ".*/tests/install/.*")  # an outside project (install_find_package)
   add_executable(hexmpc_no_malloc_tests tests/solver/test_cgmres_no_malloc.cpp)
   target_include_directories(hexmpc_no_malloc_tests PRIVATE tests)
   target_link_libraries(hexmpc_no_malloc_tests PRIVATE hexmpc_core GTest::gtest GTest::gtest_main)
@@ -175,6 +196,10 @@ if(HEXMPC_BUILD_TESTS)
   add_test(NAME reproduce_paper_quick COMMAND bash ${CMAKE_SOURCE_DIR}/tests/scripts/test_reproduce_quick.sh
     ${CMAKE_SOURCE_DIR} $<TARGET_FILE:hexmpc> ${CMAKE_BINARY_DIR}/reproduce-quick)
   set_tests_properties(plot_scripts reproduce_paper_quick PROPERTIES LABELS unit SKIP_RETURN_CODE 77 TIMEOUT 600)
+  # cmake --install, then an outside project built with find_package(hexmpc) runs one update.
+  add_test(NAME install_find_package COMMAND bash ${CMAKE_SOURCE_DIR}/tests/install/test_install.sh
+    ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} $<TARGET_FILE:hexmpc> ${CMAKE_BINARY_DIR}/install-test)
+  set_tests_properties(install_find_package PROPERTIES LABELS unit TIMEOUT 600)
 endif()
 
 if(HEXMPC_BUILD_BENCH)
@@ -186,6 +211,10 @@ if(HEXMPC_BUILD_BENCH)
     target_compile_definitions(hexmpc_microbench PRIVATE HEXMPC_BENCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endif()
 endif()
+
+# The Python module (bindings/python): build/python/hexmpc, tested by pytest through ctest.
+include(cmake/python.cmake)
+include(cmake/install.cmake)
 
 # libFuzzer: scenario and sweep parsing and validation (fuzz/README.md; scripts/ci-sanitize.sh runs it).
 if(HEXMPC_FUZZ)

@@ -30,8 +30,9 @@ if [ "$steps" = all ] || [ "$steps" = sanitize ]; then
   # The fast unit tests (ctest -L unit; the 20 s closed loops of tests/integration are label long),
   # except the two Python figure tests (plot_scripts, reproduce_paper_quick): they spend their
   # time in matplotlib (about 4 min under ASan) and run the binary on what the closed loop below
-  # and the C/GMRES unit tests already cover.
-  ctest --test-dir build-sanitize -L unit -E '^(plot_scripts|reproduce_paper_quick)$' --output-on-failure -j2
+  # and the C/GMRES unit tests already cover; and install_find_package, which builds an outside
+  # project against the installed tree (a minute, and the release build runs it).
+  ctest --test-dir build-sanitize -L unit -E '^(plot_scripts|reproduce_paper_quick|install_find_package)$' --output-on-failure -j2
   echo "ci-sanitize: unit tests under ASan+UBSan: $(elapsed "$t0")"
 
   t0=$(date +%s)

@@ -17,6 +17,11 @@ packages=(
   libclang-rt-14-dev
   python3-matplotlib   # figures: scripts/plot_*.py and scripts/reproduce_paper.sh
   python3-numpy
+  python3-dev          # the Python module (bindings/python): headers,
+  pybind11-dev         #   pybind11 (py::array, exception translation),
+  pybind11-json-dev    #   nlohmann::json <-> dict (saves a hand-written converter),
+  python3-pytest       #   its tests (tests/python, run by ctest)
+  python3-pandas       #   trace_frame(), SweepResult.frame() and examples/python/sweep_pivot.py
 )
 
 missing=()

@@ -1,0 +1,96 @@
+"""Controller and Plant: a Python loop reproduces `hexmpc run` to 1e-12."""
+import numpy as np
+import pytest
+
+import hexmpc
+from conftest import TIMING_COLUMNS, config
+
+STATE = ["x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "q0", "q1", "q2", "q3"]
+
+
+def fly(scenario, sets):
+    """The CLI's closed loop, written in Python with Controller and Plant: rows of (t, state,
+    command, dummies, opt_error)."""
+    plant = hexmpc.Plant(scenario, set=sets)
+    ctrl = hexmpc.Controller(scenario, set=sets)
+    rows = []
+    u = ctrl.reset(plant.t, plant.measure())
+    while True:
+        rows.append((plant.t, plant.state, u, ctrl.dummies, ctrl.opt_error))
+        if plant.done:
+            break
+        plant.step(u)
+        u = ctrl.update(plant.t, plant.measure())
+    return rows
+
+
+@pytest.mark.parametrize("scenario, sets", [
+    (config("recommended/case1.json"), {"/simulation/duration": 3}),
+    # The Sec. 5 experiment: a nominal controller, rotor 6 stopping in flight, a switch, the
+    # paper's sensor rates and delays.
+    (config("experiment/fto.json"), {"/simulation/duration": 6.5}),
+    # A vehicle that is not the model: rotor lag, a heavier airframe, a gusty disturbance.
+    (config("recommended/case3.json"), {"/simulation/duration": 2, "/plant/rotor_time_constant": 0.02,
+                                        "/plant/mass_scale": 1.05, "/plant/disturbance/force_noise_std": 0.2,
+                                        "/plant/disturbance/correlation_time": 0.1}),
+])
+def test_a_python_loop_reproduces_hexmpc_run(scenario, sets):
+    reference = hexmpc.run(scenario, set=sets)
+    assert reference.status != "diverged"
+    tr = reference.trace
+    rows = fly(scenario, sets)
+    assert len(rows) == len(tr["t"])
+    t = np.array([r[0] for r in rows])
+    x = np.array([r[1] for r in rows])
+    u = np.array([r[2] for r in rows])
+    np.testing.assert_allclose(t, tr["t"], rtol=0, atol=1e-12)
+    for i, c in enumerate(STATE):
+        np.testing.assert_allclose(x[:, i], tr[c], rtol=0, atol=1e-12, err_msg=c)
+    for i in range(6):
+        np.testing.assert_allclose(u[:, i], tr[f"u{i + 1}_cmd"], rtol=0, atol=1e-12)
+    dummies = np.array([r[3] for r in rows])
+    opt = np.array([r[4] for r in rows])
+    np.testing.assert_allclose(dummies[:, 0], tr["u1_dummy"], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(opt, tr["opt_error"], rtol=0, atol=1e-12)
+
+
+def test_controller_reports_its_update():
+    c = hexmpc.Controller(config("recommended/case1.json"))
+    assert c.status == "not_started" and c.opt_error is None
+    x0 = np.array(c.scenario["initial_state"]["position"] + c.scenario["initial_state"]["velocity"]
+                  + c.scenario["initial_state"]["angular_velocity"] + c.scenario["initial_state"]["quaternion"])
+    u = c.reset(0.0, x0)
+    assert u.shape == (6,) and c.status == "ok" and c.name == "cgmres-quaternion"
+    assert c.opt_error >= 0 and c.update_us > 0 and c.dummies.shape == (6,)
+    assert np.isfinite(u).all()
+    assert set(c.extras) >= {"opt_error", "update_us", "u1_dummy"}
+    with pytest.raises(ValueError, match="not after"):
+        c.update(0.0, x0)
+    with pytest.raises(ValueError, match="13 numbers"):
+        c.update(c.dt, x0[:12])
+    c.update(c.dt, x0)
+
+
+def test_update_before_reset_and_a_diverging_update():
+    c = hexmpc.Controller(config("recommended/case1.json"), set={"/controller/residual_limit": 1e-9})
+    with pytest.raises(ValueError, match="reset"):
+        c.update(0.0, np.zeros(13))
+    plant = hexmpc.Plant(config("recommended/case1.json"))
+    with pytest.raises(hexmpc.NumericalError, match="residual_limit") as e:
+        u = c.reset(0.0, plant.measure())
+        for _ in range(500):
+            plant.step(u)
+            u = c.update(plant.t, plant.measure())
+    assert e.value.result is None and c.status == "diverged" and "residual_limit" in c.message
+
+
+def test_plant_steps_and_ends():
+    p = hexmpc.Plant(config("recommended/case1.json"), set={"/simulation/duration": 0.003})
+    x = p.reset()
+    while not p.done:
+        x = p.step(np.full(6, 2.0))
+    assert p.k == 3 and p.t == 0.003
+    assert p.applied[5] == 0.0 and p.applied[0] == 2.0  # case 1: rotor 6 stopped
+    with pytest.raises(ValueError, match="over"):
+        p.step(np.zeros(6))
+    assert x[2] != 0.0
