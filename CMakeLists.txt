@@ -34,6 +34,8 @@ else()
 endif()
 
 add_compile_options(-Wall -Wextra)
+string(TOUPPER "${CMAKE_BUILD_TYPE}" HEXMPC_BUILD_TYPE_UPPER)
+set(HEXMPC_EXTRA_FLAGS "-Wall -Wextra")
 # Position-independent code everywhere, so the installed libraries link into shared objects (the
 # Python module, a ROS plugin). Without semantic interposition GCC optimises across the
 # functions of a library as it does for an executable (Debian's compilers build PIE by default).
@@ -43,8 +45,6 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   add_compile_options(-fno-semantic-interposition)
   string(APPEND HEXMPC_EXTRA_FLAGS " -fno-semantic-interposition")
 endif()
-string(TOUPPER "${CMAKE_BUILD_TYPE}" HEXMPC_BUILD_TYPE_UPPER)
-set(HEXMPC_EXTRA_FLAGS "-Wall -Wextra")
 if(NOT HEXMPC_MARCH STREQUAL "")
   if(NOT HEXMPC_MARCH MATCHES "^[A-Za-z0-9_.+-]+$")
     message(FATAL_ERROR "HEXMPC_MARCH: expected a CPU name for -march= such as native or x86-64-v3, got \"${HEXMPC_MARCH}\"")

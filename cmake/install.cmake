@@ -20,7 +20,9 @@ install(FILES ${CMAKE_BINARY_DIR}/hexmpcConfig.cmake ${CMAKE_BINARY_DIR}/hexmpcC
   DESTINATION ${HEXMPC_CMAKE_DIR})
 
 if(HEXMPC_PYTHON_MODULE)
-  set(HEXMPC_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages"
+  # lib/python3.X/dist-packages: on Debian's sys.path for the prefixes /usr/local and /usr (not
+  # CMAKE_INSTALL_LIBDIR, which is lib/x86_64-linux-gnu under /usr).
+  set(HEXMPC_PYTHON_INSTALL_DIR "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages"
     CACHE STRING "Where cmake --install puts the Python package hexmpc, relative to the prefix")
   install(TARGETS hexmpc_python LIBRARY DESTINATION ${HEXMPC_PYTHON_INSTALL_DIR}/hexmpc)
   install(DIRECTORY bindings/python/hexmpc/ DESTINATION ${HEXMPC_PYTHON_INSTALL_DIR}/hexmpc FILES_MATCHING PATTERN "*.py")

@@ -4,6 +4,9 @@ file(GLOB HEXMPC_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/s
 # NO_EXTRAS: no link-time optimisation and no stripping (the libraries below are not built for LTO).
 pybind11_add_module(hexmpc_python MODULE NO_EXTRAS ${HEXMPC_BINDING_SOURCES})
 target_link_libraries(hexmpc_python PRIVATE hexmpc_core pybind11_json)
+# The static libraries' symbols (Eigen, nlohmann-json, SUNDIALS instantiations) stay inside the
+# module, so another extension built with other versions of them cannot clash with it.
+target_link_options(hexmpc_python PRIVATE -Wl,--exclude-libs,ALL)
 set(HEXMPC_PYTHON_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python/hexmpc)
 set_target_properties(hexmpc_python PROPERTIES OUTPUT_NAME _hexmpc LIBRARY_OUTPUT_DIRECTORY ${HEXMPC_PYTHON_PACKAGE_DIR})
 hexmpc_json_sources(${HEXMPC_BINDING_SOURCES})

@@ -1,16 +1,9 @@
 // `hexmpc equilibrium`: the dynamic equilibrium of Appendix B (B.15)-(B.18) and the yaw-rate
 // reference w3bar of Eq. (22) for a set of stopped rotors.
 
-#include <cmath>
-#include <nlohmann/json.hpp>
-#include <fstream>
 #include <iomanip>
-#include <memory>
-#include <optional>
 #include <ostream>
-#include <sstream>
 #include <string>
-#include <vector>
 
 #include "app/commands.hpp"
 #include "app/exit_codes.hpp"
@@ -18,7 +11,6 @@
 #include "io/equilibrium_request.hpp"
 #include "io/errors.hpp"
 #include "model/airframe.hpp"
-#include "model/errors.hpp"
 #include "model/rotors.hpp"
 
 namespace hexmpc::app {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <tuple>
 #include <ostream>
 
 #include "app/commands.hpp"
@@ -26,44 +27,6 @@ struct SweepArgs {
   bool list = false, quiet = false, allow_large = false;
 };
 
-// "K/N" with 1 <= K <= N; empty: from SLURM_ARRAY_TASK_ID / _COUNT (/ _MIN) when set, else 1/1.
-bool parse_shard(const std::string& text, int& k, int& n, std::string& error) {
-  std::string s = text;
-  if (s.empty()) {
-    const char* id = std::getenv("SLURM_ARRAY_TASK_ID");
-    const char* count = std::getenv("SLURM_ARRAY_TASK_COUNT");
-    if (!id || !count) {
-      k = n = 1;
-      return true;
-    }
-    const char* min = std::getenv("SLURM_ARRAY_TASK_MIN");
-    try {
-      k = std::stoi(id) - (min ? std::stoi(min) : 0) + 1;
-      n = std::stoi(count);
-    } catch (const std::exception&) {
-      error = "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT are not integers";
-      return false;
-    }
-    s = std::to_string(k) + "/" + std::to_string(n);
-  }
-  const auto slash = s.find('/');
-  try {
-    std::size_t p1 = 0, p2 = 0;
-    if (slash == std::string::npos) throw std::invalid_argument(s);
-    k = std::stoi(s.substr(0, slash), &p1);
-    n = std::stoi(s.substr(slash + 1), &p2);
-    if (p1 != slash || p2 != s.size() - slash - 1) throw std::invalid_argument(s);
-  } catch (const std::exception&) {
-    error = "--shard expects K/N (1 <= K <= N), got \"" + s + "\"";
-    return false;
-  }
-  if (n < 1 || k < 1 || k > n) {
-    error = "--shard expects K/N with 1 <= K <= N, got \"" + s + "\"";
-    return false;
-  }
-  return true;
-}
-
 }  // namespace
 
 void add_sweep_command(CLI::App& app, CommandContext& ctx) {
@@ -85,9 +48,10 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
   sub->callback([&ctx, args] {
     ctx.action = [&ctx, args]() -> int {
       int k = 1, n = 1;
-      std::string shard_error;
-      if (!parse_shard(args->shard, k, n, shard_error)) {
-        ctx.err << "hexmpc sweep: " << shard_error << "\n";
+      try {
+        std::tie(k, n) = batch::parse_shard(args->shard);
+      } catch (const io::InputError& err) {
+        ctx.err << "hexmpc sweep: " << err.what() << "\n";
         return kExitBadInput;
       }
       batch::SweepSpec spec;

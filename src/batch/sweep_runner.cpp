@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <mutex>
 #include <set>
 #include <unordered_set>
@@ -143,6 +144,36 @@ SweepReport run_sweep(const SweepSpec& spec, const Expansion& e, const SweepOpti
   show_progress(true);
   rep.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   return rep;
+}
+
+std::pair<int, int> parse_shard(const std::string& text) {
+  std::string s = text;
+  int k = 1, n = 1;
+  if (s.empty()) {
+    const char* id = std::getenv("SLURM_ARRAY_TASK_ID");
+    const char* count = std::getenv("SLURM_ARRAY_TASK_COUNT");
+    if (!id || !count) return {1, 1};
+    const char* min = std::getenv("SLURM_ARRAY_TASK_MIN");
+    try {
+      k = std::stoi(id) - (min ? std::stoi(min) : 0) + 1;
+      n = std::stoi(count);
+    } catch (const std::exception&) {
+      throw io::InputError("", "", "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT are not integers");
+    }
+    s = std::to_string(k) + "/" + std::to_string(n);
+  }
+  const auto slash = s.find('/');
+  try {
+    std::size_t p1 = 0, p2 = 0;
+    if (slash == std::string::npos) throw std::invalid_argument(s);
+    k = std::stoi(s.substr(0, slash), &p1);
+    n = std::stoi(s.substr(slash + 1), &p2);
+    if (p1 != slash || p2 != s.size() - slash - 1) throw std::invalid_argument(s);
+  } catch (const std::exception&) {
+    throw io::InputError("", "", "--shard expects K/N (1 <= K <= N), got \"" + s + "\"");
+  }
+  if (n < 1 || k < 1 || k > n) throw io::InputError("", "", "--shard expects K/N with 1 <= K <= N, got \"" + s + "\"");
+  return {k, n};
 }
 
 std::string check_sweep_limits(const std::vector<const RunSpec*>& runs, TraceMode traces, unsigned jobs,

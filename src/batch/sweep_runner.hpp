@@ -7,6 +7,7 @@
 #include <functional>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "batch/expansion.hpp"
@@ -44,6 +45,10 @@ struct SweepReport {
 /// The runs of shard k of n, in expansion order, restricted to `only_ids` when given.
 /// Throws io::InputError for an id that is not in the sweep.
 std::vector<const RunSpec*> select_runs(const Expansion& e, int k, int n, const std::vector<std::string>& only_ids);
+
+/// The shard "K/N" (1 <= K <= N) of `text`; when empty, from SLURM_ARRAY_TASK_ID / _COUNT (/ _MIN)
+/// when set (a Slurm job array), else 1/1. Throws io::InputError.
+std::pair<int, int> parse_shard(const std::string& text);
 
 /// "" or why the runs are refused (README: Limits): too many runs, too many trace bytes for
 /// `traces` (failed counted as if every run failed), or too much memory for `jobs` runs at once.

@@ -550,6 +550,10 @@ void apply_override(json& doc, const std::string& assignment, const std::string&
   } catch (const InputError&) {
     value = text;  // not JSON: a plain string, e.g. --set /controller/model=euler
   }
+  apply_override(doc, pointer, std::move(value), file);
+}
+
+void apply_override(json& doc, const std::string& pointer, json value, const std::string& file) {
   try {
     const json::json_pointer ptr(pointer);
     if (!ptr.parent_pointer().empty() && !doc.contains(ptr.parent_pointer())) {
@@ -567,20 +571,16 @@ void apply_override(json& doc, const std::string& assignment, const std::string&
     } else if (!parent.is_object()) {
       throw InputError(file, pointer, "--set: the parent is " + describe(parent) + ", not an object or array");
     }
-    doc[ptr] = value;
+    doc[ptr] = std::move(value);
   } catch (const json::exception& e) {
     throw InputError(file, pointer, std::string("--set: invalid JSON pointer (") + e.what() + ")");
   }
 }
 
 Scenario load_scenario(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
-  return load_scenario(read_json_file(file), file.string(), file.parent_path(), overrides);
-}
-
-Scenario load_scenario(json doc, const std::string& file, const std::filesystem::path& base_dir,
-                       const std::vector<std::string>& overrides) {
-  for (const auto& o : overrides) apply_override(doc, o, file);
-  return parse_scenario(doc, file, base_dir);
+  json doc = read_json_file(file);
+  for (const auto& o : overrides) apply_override(doc, o, file.string());
+  return parse_scenario(doc, file.string(), file.parent_path());
 }
 
 }  // namespace hexmpc::io

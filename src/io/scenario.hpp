@@ -143,10 +143,6 @@ struct Scenario {
 /// Loads and validates a scenario file after applying `--set /json/pointer=VALUE` overrides.
 /// Throws InputError naming the file, the JSON path and what was expected.
 Scenario load_scenario(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
-/// The same for a document already in memory (the Python module's dict), named `file` in messages;
-/// relative paths inside it resolve against `base_dir`.
-Scenario load_scenario(nlohmann::json doc, const std::string& file, const std::filesystem::path& base_dir,
-                       const std::vector<std::string>& overrides = {});
 
 /// How a document is read:
 ///  - file: a scenario as written by a user (every shipped config);
@@ -166,5 +162,8 @@ model::AirframeParameters parse_airframe(const nlohmann::json& object, const std
 /// Applies one "--set /json/pointer=VALUE" override; VALUE is JSON, or a plain string when it
 /// does not parse as JSON.
 void apply_override(nlohmann::json& doc, const std::string& assignment, const std::string& file);
+/// The same with the value given as JSON (the Python module's set={pointer: value}): NaN stays
+/// a number, which the reader then refuses.
+void apply_override(nlohmann::json& doc, const std::string& pointer, nlohmann::json value, const std::string& file);
 
 }  // namespace hexmpc::io

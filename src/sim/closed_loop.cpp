@@ -31,15 +31,11 @@ std::vector<std::string> trace_columns(const Controller& controller, const Senso
   return c;
 }
 
-namespace {
-
 std::string first_non_finite(const Thrusts& u) {
   for (int i = 0; i < kRotorCount; ++i)
     if (!std::isfinite(u[i])) return "u" + std::to_string(i + 1) + "_cmd";
   return {};
 }
-
-}  // namespace
 
 RunRecord run_closed_loop(const model::Airframe& airframe, Actuators& actuators, Controller& controller,
                           const Controller::State& x0, const ClosedLoopSettings& s,

@@ -60,6 +60,10 @@ struct RunRecord {
 std::vector<std::string> trace_columns(const Controller& controller, const SensorSettings& sensors = {},
                                        bool disturbance = false);
 
+/// The trace name of the first non-finite commanded thrust ("u3_cmd"), "" when all are finite.
+/// The loop ends a run as diverged on one.
+std::string first_non_finite(const Thrusts& commanded);
+
 /// Runs the loop from x0 at t = 0 for settings.duration. The controller sees the sensors' reading
 /// of the state (settings.sensors), never the state itself. Row k holds the true state at t_k and the
 /// thrusts applied over [t_k, t_k+1); the last row (t = duration) holds the final state and the

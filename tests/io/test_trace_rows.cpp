@@ -2,6 +2,7 @@
 // module keep the same ones, and run_scenario fills both from one run.
 #include <fstream>
 #include <sstream>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -39,7 +40,7 @@ TEST(TraceRows, EveryKthRowAndAlwaysTheLast) {
 TEST(TraceRows, MemoryTraceIsTheCsvTrace) {
   Scenario s = load_scenario(std::filesystem::path(HEXMPC_SOURCE_DIR) / "configs/recommended/case1.json",
                              {"/simulation/duration=0.05", "/output/trace_every=4"});
-  const auto dir = std::filesystem::temp_directory_path() / "hexmpc_test_trace_rows";
+  const auto dir = std::filesystem::temp_directory_path() / ("hexmpc_test_trace_rows_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   TraceBuffer memory(s.output.trace_every);
   RunOptions opt;

@@ -66,9 +66,9 @@ def test_controller_reports_its_update():
     assert set(c.extras) >= {"opt_error", "update_us", "u1_dummy"}
     with pytest.raises(ValueError, match="not after"):
         c.update(0.0, x0)
-    with pytest.raises(ValueError, match="13 numbers"):
-        c.update(c.dt, x0[:12])
-    c.update(c.dt, x0)
+    with pytest.raises(TypeError):
+        c.update(c.dt, x0[:12])  # pybind11's Eigen conversion: 13 numbers or nothing
+    c.update(c.dt, list(x0))    # any sequence of 13 numbers
 
 
 def test_update_before_reset_and_a_diverging_update():
@@ -94,3 +94,34 @@ def test_plant_steps_and_ends():
     with pytest.raises(ValueError, match="over"):
         p.step(np.zeros(6))
     assert x[2] != 0.0
+    p.reset()
+    with pytest.raises(ValueError, match="non-finite command \\(u2_cmd\\)"):
+        p.step(np.array([1.0, np.nan, 1, 1, 1, 1]))
+
+
+def test_one_controller_in_two_threads_is_refused_not_a_crash():
+    import threading
+    c = hexmpc.Controller(config("recommended/case1.json"))
+    plant = hexmpc.Plant(config("recommended/case1.json"))
+    c.reset(0.0, plant.measure())
+    outcomes = []
+
+    def hammer(offset):
+        for k in range(1, 300):
+            try:
+                c.update(k * 1e-3 + offset, plant.state)
+                outcomes.append("ok")
+            except hexmpc.NumericalError:
+                outcomes.append("diverged")  # a frozen state at jumping times may; not the point here
+            except RuntimeError as e:
+                outcomes.append("busy" if "in use by another thread" in str(e) else repr(e))
+            except ValueError:
+                outcomes.append("late")  # the other thread's t was already later
+
+    threads = [threading.Thread(target=hammer, args=(o,)) for o in (0.0, 1e-4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert set(outcomes) <= {"ok", "busy", "late", "diverged"}, set(outcomes)
+    assert "ok" in outcomes

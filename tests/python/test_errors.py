@@ -57,6 +57,30 @@ def test_nan_is_refused_with_its_path(tmp_path):
         hexmpc.validate(doc)
 
 
+def test_nan_in_set_stays_nan():
+    # Given as a value, NaN is a number the reader refuses, not null (which would mean "off" for
+    # some sections, e.g. /controller/yaw_rate_reference).
+    with pytest.raises(hexmpc.InputError) as e:
+        hexmpc.validate(config("recommended/case1.json"), set={"/controller/alpha": math.nan})
+    assert (e.value.path, e.value.message) == ("/controller/alpha", "expected a finite number, got NaN")
+
+
+def test_what_json_cannot_hold_is_an_input_error():
+    import numpy as np
+    doc = case1()
+    doc["controller"]["kmax"] = np.int64(5)
+    with pytest.raises(hexmpc.InputError, match="not JSON data") as e:
+        hexmpc.validate(doc)
+    assert e.value.file == "<dict>"
+
+
+def test_wrong_argument_types_are_type_errors():
+    with pytest.raises(TypeError):
+        hexmpc.equilibrium(case="four")
+    with pytest.raises(TypeError):
+        hexmpc.sweep({}, "/tmp/never", ids="one-id")
+
+
 def test_bad_file_and_bad_set(tmp_path):
     with pytest.raises(hexmpc.InputError) as e:
         hexmpc.run(tmp_path / "missing.json")

@@ -3,6 +3,7 @@ import os
 import signal
 import threading
 import time
+from contextlib import contextmanager
 
 import pytest
 
@@ -10,27 +11,40 @@ import hexmpc
 from conftest import config
 
 
+@contextmanager
 def interrupt_after(seconds):
-    timer = threading.Timer(seconds, lambda: os.kill(os.getpid(), signal.SIGINT))
+    """Sends SIGINT to this process after `seconds`; yields the time it was sent (a list, filled
+    then). The timer is cancelled on the way out, so a call that ended first is not interrupted
+    later."""
+    sent = []
+
+    def fire():
+        sent.append(time.perf_counter())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    timer = threading.Timer(seconds, fire)
     timer.start()
-    return timer
+    try:
+        yield sent
+    finally:
+        timer.cancel()
 
 
 def test_ctrl_c_stops_a_run():
-    t0 = time.perf_counter()
-    interrupt_after(0.2)
     with pytest.raises(KeyboardInterrupt):
-        # 60 s of flight: several seconds of computing, unless stopped.
-        hexmpc.run(config("recommended/case1.json"), set={"/simulation/duration": 60}, trace=False)
-    assert time.perf_counter() - t0 < 1.5
+        with interrupt_after(0.5) as sent:
+            # 600 s of flight: about a minute of computing, unless stopped.
+            hexmpc.run(config("recommended/case1.json"), set={"/simulation/duration": 600}, trace=False)
+    # It stops after the sample in flight; the check runs every 50 ms.
+    assert time.perf_counter() - sent[0] < 1.0
 
 
 def test_ctrl_c_stops_a_sweep_and_it_resumes(tmp_path):
     spec = {"name": "interrupted", "base": config("recommended/case1.json"), "set": {"/simulation/duration": 3.0},
             "grid": [{"name": "kmax", "pointer": "/controller/kmax", "values": list(range(2, 14))}]}
-    interrupt_after(0.3)
     with pytest.raises(KeyboardInterrupt):
-        hexmpc.sweep(spec, tmp_path, jobs=1)
+        with interrupt_after(0.3):
+            hexmpc.sweep(spec, tmp_path, jobs=1)
     done = hexmpc.sweep(spec, tmp_path, jobs=2)
     # 12 runs of about 0.2 s each on one job: the interrupt came before most of them.
     assert done.skipped < 12 and done.skipped + done.ran == 12 and done.errors == 0

@@ -3,34 +3,37 @@
 #include <filesystem>
 
 #include "io/errors.hpp"
+#include "io/json_reader.hpp"
 #include "io/resource_limits.hpp"
 
 namespace hexmpc::python {
 
 std::string fspath(const py::object& path) {
-  return py::str(py::module_::import("os").attr("fspath")(path)).cast<std::string>();
+  return py::module_::import("os").attr("fsdecode")(path).cast<std::string>();
 }
 
-std::vector<std::string> overrides(const py::object& set) {
-  std::vector<std::string> out;
-  if (set.is_none()) return out;
-  if (py::isinstance<py::str>(set)) return {set.cast<std::string>()};
-  if (py::isinstance<py::dict>(set)) {
-    for (const auto& [pointer, value] : set.cast<py::dict>()) {
-      out.push_back(py::str(pointer).cast<std::string>() + "=" + pyjson::to_json(value).dump());
-    }
-    return out;
+nlohmann::json to_document(const py::handle& object, const std::string& file) {
+  try {
+    return pyjson::to_json(object);
+  } catch (const std::runtime_error& e) {  // pybind11_json: "to_json not implemented for this type of object: ..."
+    throw io::InputError(file, "", std::string("not JSON data (dict, list, str, int, float, bool, None): ") + e.what());
   }
-  for (const auto& item : set) out.push_back(py::str(item).cast<std::string>());
-  return out;
 }
 
 io::Scenario load_scenario(const py::object& scenario, const py::object& set) {
-  const std::vector<std::string> sets = overrides(set);
-  if (py::isinstance<py::dict>(scenario)) {
-    return io::load_scenario(pyjson::to_json(scenario), "<dict>", std::filesystem::current_path(), sets);
+  const bool in_memory = py::isinstance<py::dict>(scenario);
+  const std::string file = in_memory ? "<dict>" : fspath(scenario);
+  nlohmann::json doc = in_memory ? to_document(scenario, file) : io::read_json_file(file);
+  if (py::isinstance<py::dict>(set)) {
+    for (const auto& [pointer, value] : set.cast<py::dict>()) {
+      io::apply_override(doc, py::str(pointer).cast<std::string>(), to_document(value, file), file);
+    }
+  } else if (py::isinstance<py::str>(set)) {
+    io::apply_override(doc, set.cast<std::string>(), file);
+  } else if (!set.is_none()) {
+    for (const auto& item : set) io::apply_override(doc, py::str(item).cast<std::string>(), file);
   }
-  return io::load_scenario(std::filesystem::path(fspath(scenario)), sets);
+  return io::parse_scenario(doc, file, in_memory ? std::filesystem::current_path() : std::filesystem::path(file).parent_path());
 }
 
 void check_limits(const io::Scenario& s, bool trace, bool allow_large) {
@@ -39,11 +42,5 @@ void check_limits(const io::Scenario& s, bool trace, bool allow_large) {
 }
 
 void warn(const std::string& message) { py::module_::import("warnings").attr("warn")(message); }
-
-py::array strided_view(const double* data, py::ssize_t count, py::ssize_t stride, const py::handle& owner) {
-  py::array a(py::dtype::of<double>(), {count}, {stride * static_cast<py::ssize_t>(sizeof(double))}, data, owner);
-  a.attr("flags").attr("writeable") = false;
-  return a;
-}
 
 }  // namespace hexmpc::python

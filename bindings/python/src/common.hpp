@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -33,11 +34,13 @@ void bind_errors(py::module_& m);
 /// Raises `type(message)` with `.result` set.
 [[noreturn]] void raise_with_result(PyObject* type, const std::string& message, const py::object& result);
 
-/// `set`: None, one "/pointer=VALUE" string, a list of them, or a dict {"/pointer": value}.
-std::vector<std::string> overrides(const py::object& set);
+/// A dict (or list, number ...) as a JSON document; what JSON cannot hold (a numpy integer, a set,
+/// bytes) raises InputError naming `file`.
+nlohmann::json to_document(const py::handle& object, const std::string& file);
 /// A scenario argument: a path (str or os.PathLike) or a dict with the files' schema (named
-/// "<dict>" in messages; its relative paths resolve against the working directory). Throws
-/// io::InputError, raised as hexmpc.InputError.
+/// "<dict>" in messages; its relative paths resolve against the working directory). `set`: None,
+/// one "/pointer=VALUE" string as for --set, a list of them, or a dict {"/pointer": value} (values
+/// as JSON, so NaN stays NaN). Throws io::InputError, raised as hexmpc.InputError.
 io::Scenario load_scenario(const py::object& scenario, const py::object& set);
 /// The CLI's limits on the trace and the controller's memory (README: Limits): a refused run
 /// raises InputError ("refused: ...") as `hexmpc run` exits 2.
@@ -47,29 +50,6 @@ void warn(const std::string& message);
 
 /// A path argument (str or os.PathLike) as a filesystem path.
 std::string fspath(const py::object& path);
-
-/// A read-only numpy view of `count` doubles from `data`, `stride` doubles apart, alive as long as
-/// `owner`.
-py::array strided_view(const double* data, py::ssize_t count, py::ssize_t stride, const py::handle& owner);
-/// A numpy copy of a fixed-size vector.
-template <class V>
-py::array_t<double> to_numpy(const V& v) {
-  py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
-  for (py::ssize_t i = 0; i < a.size(); ++i) a.mutable_at(i) = v[static_cast<Eigen::Index>(i)];
-  return a;
-}
-/// A vector of `V::RowsAtCompileTime` numbers from a sequence or an array; raises ValueError naming
-/// `what` when the length differs.
-template <class V>
-V from_numpy(const py::object& o, const char* what) {
-  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(o);
-  if (!a || a.ndim() != 1 || a.size() != V::RowsAtCompileTime) {
-    throw py::value_error(std::string(what) + ": expected " + std::to_string(V::RowsAtCompileTime) + " numbers");
-  }
-  V v;
-  for (py::ssize_t i = 0; i < a.size(); ++i) v[static_cast<Eigen::Index>(i)] = a.at(i);
-  return v;
-}
 
 /// Runs f(const std::atomic<bool>* interrupt) with the GIL released, on a thread of its own, while
 /// this thread checks for Python's signals every 50 ms: Ctrl-C sets the flag (the core stops after
@@ -91,7 +71,7 @@ auto interruptible(F f) {
     }
   }
   if (interrupted) {
-    result.wait();
+    result.wait();  // what f threw after the interrupt is dropped: the KeyboardInterrupt is the news
     throw py::error_already_set();
   }
   return result.get();  // rethrows what f threw

@@ -1,14 +1,20 @@
 // hexmpc.Controller and hexmpc.Plant: the closed loop of sim/closed_loop.cpp taken apart, so that a
 // user's own simulator can fly the controller, or a Python loop can fly the CLI's plant. Both are
 // built from a scenario by the same functions as `hexmpc run` (io/controller_factory.hpp).
-#include <cmath>
+//
+// Each object computes with the GIL released and writes its members only once the GIL is back,
+// so reading its properties never races with a computation; a second thread calling into the
+// same object while it computes gets a RuntimeError, not a crash.
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <optional>
+#include <sstream>
 
 #include "common.hpp"
 #include "io/controller_factory.hpp"
 #include "sim/actuators.hpp"
+#include "sim/closed_loop.hpp"
 #include "sim/disturbances.hpp"
 #include "sim/plant.hpp"
 #include "sim/sensors.hpp"
@@ -28,10 +34,27 @@ const char* status_name(sim::ControllerStatus s) {
   return "unknown";
 }
 
+/// Holds `busy` for a call that computes, or raises RuntimeError when another thread holds it.
+std::unique_lock<std::mutex> claim(std::mutex& busy, const char* what) {
+  std::unique_lock<std::mutex> lock(busy, std::try_to_lock);
+  if (!lock) {
+    PyErr_SetString(PyExc_RuntimeError, (std::string(what) + ": in use by another thread").c_str());
+    throw py::error_already_set();
+  }
+  return lock;
+}
+
+std::string at_time(double t) {
+  std::ostringstream os;
+  os << "t = " << t << " s";
+  return os.str();
+}
+
 /// The scenario's controller, one sample at a time (Algorithm 1).
 class Controller {
  public:
-  Controller(const py::object& scenario, const py::object& set) : s_(load_scenario(scenario, set)) {
+  Controller(const py::object& scenario, const py::object& set, bool allow_large) : s_(load_scenario(scenario, set)) {
+    check_limits(s_, false, allow_large);
     const auto eq = io::failure_equilibrium(s_);
     for (const auto& w : io::feasibility_warnings(s_, eq)) warn(s_.source + ": " + w);
     yaw_ = io::resolve_yaw_rate(s_, eq);
@@ -40,18 +63,19 @@ class Controller {
   }
 
   /// A fresh controller: the start-up solve of (17) at t0 from x0 (step 1) and its command.
-  py::array_t<double> reset(double t0, const py::object& x0) {
+  Thrusts reset(double t0, const State& x0) {
+    const auto lock = claim(busy_, "Controller.reset");
     controller_ = io::make_controller(s_, yaw_);
     started_ = false;
     return step(t0, x0);
   }
 
   /// The command for the sample starting at t from the measured state x (steps 2-4).
-  py::array_t<double> update(double t, const py::object& x) {
+  Thrusts update(double t, const State& x) {
+    const auto lock = claim(busy_, "Controller.update");
     if (!started_) throw py::value_error("Controller.update before Controller.reset(t0, x0), which runs the start-up solve");
     if (!(t > t_)) {
-      throw py::value_error("Controller.update: t = " + std::to_string(t) + " s is not after the last sample's " +
-                            std::to_string(t_) + " s");
+      throw py::value_error("Controller.update: " + at_time(t) + " is not after the last sample's " + at_time(t_));
     }
     return step(t, x);
   }
@@ -60,7 +84,7 @@ class Controller {
   const sim::ControlOutput& last() const { return out_; }
   double t() const { return t_; }
   bool started() const { return started_; }
-  const std::string name() const { return controller_->name(); }
+  const std::string& name() const { return name_; }
   /// The controller's own trace column, None when it has none (an open-loop controller).
   py::object extra(const std::string& column) const {
     for (std::size_t i = 0; i < columns_.size(); ++i) {
@@ -70,40 +94,52 @@ class Controller {
   }
   py::dict extras() const {
     py::dict d;
-    for (std::size_t i = 0; i < columns_.size(); ++i) d[py::str(columns_[i])] = started_ ? extra_[i] : std::numeric_limits<double>::quiet_NaN();
+    for (std::size_t i = 0; i < columns_.size(); ++i) {
+      d[py::str(columns_[i])] = started_ ? extra_[i] : std::numeric_limits<double>::quiet_NaN();
+    }
     return d;
   }
   py::object dummies() const {
     if (!started_ || columns_.empty() || columns_[0] != "u1_dummy") return py::none();
-    py::array_t<double> a(6);
-    for (int i = 0; i < 6; ++i) a.mutable_at(i) = extra_[static_cast<std::size_t>(i)];
-    return a;
+    return py::cast(Thrusts(Eigen::Map<const Thrusts>(extra_.data())));
   }
 
  private:
-  py::array_t<double> step(double t, const py::object& x_arg) {
-    const State x = from_numpy<State>(x_arg, "x");
+  Thrusts step(double t, const State& x) {
+    sim::ControlOutput out;
+    std::vector<double> extra(columns_.size(), 0.0);
     {
       py::gil_scoped_release release;
-      out_ = controller_->control(t, x);
+      out = controller_->control(t, x);
+      controller_->extra_values(extra.data());
     }
+    out_ = std::move(out);
+    extra_ = std::move(extra);
     started_ = true;
     t_ = t;
-    extra_.assign(columns_.size(), 0.0);
-    controller_->extra_values(extra_.data());
-    if (out_.status != sim::ControllerStatus::ok) {
-      raise_with_result(errors().numerical, controller_->name() + " at t = " + std::to_string(t) + " s: " + out_.message,
-                        py::none());
+    name_ = controller_->name();
+    // As the closed loop ends a run (sim/closed_loop.cpp): a failed update, or a non-finite command.
+    if (out_.status == sim::ControllerStatus::ok) {
+      if (const std::string bad = sim::first_non_finite(out_.thrusts); !bad.empty()) {
+        out_.status = sim::ControllerStatus::diverged;
+        out_.message = "controller " + name_ + " commanded a non-finite thrust (" + bad + ")";
+      }
     }
-    return to_numpy(out_.thrusts);
+    if (out_.status != sim::ControllerStatus::ok) {
+      raise_with_result(errors().numerical, name_ + " at " + at_time(t) + ": " + out_.message, py::none());
+    }
+    return out_.thrusts;
   }
 
   io::Scenario s_;
   io::ResolvedYawRate yaw_;
   std::unique_ptr<sim::Controller> controller_;
   std::vector<std::string> columns_;
+  std::mutex busy_;
+  // Written with the GIL held, after each computation:
   std::vector<double> extra_;
   sim::ControlOutput out_;
+  std::string name_;
   bool started_ = false;
   double t_ = -std::numeric_limits<double>::infinity();
 };
@@ -112,13 +148,15 @@ class Controller {
 /// disturbances, one control sample at a time, exactly as `hexmpc run` steps it.
 class Plant {
  public:
-  Plant(const py::object& scenario, const py::object& set, const py::object& x0) : s_(load_scenario(scenario, set)) {
+  Plant(const py::object& scenario, const py::object& set, const std::optional<State>& x0)
+      : s_(load_scenario(scenario, set)) {
     samples_ = std::llround(s_.simulation.duration / s_.simulation.dt);
     reset(x0);
   }
 
-  py::array_t<double> reset(const py::object& x0) {
-    const State x = x0.is_none() ? s_.initial_state.x : from_numpy<State>(x0, "x0");
+  State reset(const std::optional<State>& x0) {
+    const auto lock = claim(busy_, "Plant.reset");
+    const State x = x0 ? *x0 : s_.initial_state.x;
     actuators_.emplace(s_.failure.rotors, s_.plant.airframe.u_min, s_.plant.airframe.u_max, s_.failure.stopped_thrust,
                        s_.recovery.t_settle, s_.failure.time);
     plant_ = std::make_unique<sim::CvodePlant>(s_.plant, s_.simulation.integrator, 0.0, x);
@@ -127,7 +165,8 @@ class Plant {
     k_ = 0;
     measured_ = false;
     applied_ = Thrusts::Zero();
-    return to_numpy(x);
+    snapshot();
+    return state_;
   }
 
   /// The sample time t_k = k dt (the last one: the duration).
@@ -136,30 +175,37 @@ class Plant {
   long k() const { return k_; }
   bool done() const { return k_ >= samples_; }
   const io::Scenario& scenario() const { return s_; }
-  const sim::CvodePlant& cvode() const { return *plant_; }
+  const State& state() const { return state_; }
   const Thrusts& applied() const { return applied_; }
-  const sim::Disturbances& disturbances() const { return *disturbances_; }
-  const sim::Actuators& actuators() const { return *actuators_; }
+  const Thrusts& thrusts() const { return thrusts_; }
+  const Vec3& force() const { return force_; }
+  const Vec3& torque() const { return torque_; }
+  long integrator_steps() const { return steps_; }
+  long saturated_samples() const { return saturated_; }
 
   /// The sensors' reading at this sample (the true state with ideal sensors). Once per sample.
-  py::array_t<double> measure() {
+  State measure() {
+    const auto lock = claim(busy_, "Plant.measure");
     if (measured_ && !s_.simulation.sensors.ideal) {
       throw py::value_error("Plant.measure: already measured at this sample (the sensors draw their noise once per sample)");
     }
     measured_ = true;
-    return to_numpy(sensors_->measure(t(), plant_->state()));
+    return sensors_->measure(t(), state_);
   }
 
   /// Applies the command through the actuators at t_k, holds it with the sample's disturbance
   /// and integrates to t_k+1. Returns the true state there.
-  py::array_t<double> step(const py::object& command) {
+  State step(const Thrusts& command) {
+    const auto lock = claim(busy_, "Plant.step");
     if (done()) throw py::value_error("Plant.step: the scenario's duration is over (Plant.done)");
+    if (const std::string bad = sim::first_non_finite(command); !bad.empty()) {
+      throw py::value_error("Plant.step: a non-finite command (" + bad + ")");
+    }
     if (!measured_ && !s_.simulation.sensors.ideal) {
       throw py::value_error("Plant.step: call Plant.measure() first at every sample (the sensors keep a history)");
     }
-    if (!measured_) sensors_->measure(t(), plant_->state());  // ideal: keeps the history all the same
-    const Thrusts u = from_numpy<Thrusts>(command, "command");
-    applied_ = actuators_->apply(t(), u);
+    if (!measured_) sensors_->measure(t(), state_);  // ideal: the history all the same
+    applied_ = actuators_->apply(t(), command);
     if (s_.plant.disturbance.active()) disturbances_->next();
     try {
       py::gil_scoped_release release;
@@ -169,18 +215,33 @@ class Plant {
     }
     ++k_;
     measured_ = false;
-    return to_numpy(plant_->state());
+    snapshot();
+    return state_;
   }
 
  private:
+  void snapshot() {
+    state_ = plant_->state();
+    thrusts_ = plant_->rotor_thrusts(applied_);
+    force_ = disturbances_->force();
+    torque_ = disturbances_->torque();
+    steps_ = plant_->steps();
+    saturated_ = actuators_->saturation().saturated_samples;
+  }
+
   io::Scenario s_;
   long samples_ = 0, k_ = 0;
+  std::mutex busy_;
   std::optional<sim::Actuators> actuators_;
   std::unique_ptr<sim::CvodePlant> plant_;
   std::optional<sim::Disturbances> disturbances_;
   std::optional<sim::Sensors> sensors_;
-  Thrusts applied_ = Thrusts::Zero();
   bool measured_ = false;
+  // Written with the GIL held, after each step:
+  State state_ = State::Zero();
+  Thrusts applied_ = Thrusts::Zero(), thrusts_ = Thrusts::Zero();
+  Vec3 force_ = Vec3::Zero(), torque_ = Vec3::Zero();
+  long steps_ = 0, saturated_ = 0;
 };
 
 }  // namespace
@@ -193,8 +254,10 @@ void bind_controller(py::module_& m) {
     u = c.update(t0 + dt, x)      # every control sample after that (dt = c.dt)
 
 x is the 13-element state [x y z vx vy vz wx wy wz q0 q1 q2 q3] of (8), whatever the controller's
-attitude model. It is the same solver `hexmpc run` flies. A failed update raises NumericalError.)")
-      .def(py::init<const py::object&, const py::object&>(), py::arg("scenario"), py::arg("set") = py::none())
+attitude model. It is the same solver `hexmpc run` flies. A failed update, or a non-finite
+command, raises NumericalError.)")
+      .def(py::init<const py::object&, const py::object&, bool>(), py::arg("scenario"), py::arg("set") = py::none(),
+           py::arg("allow_large") = false)
       .def("reset", &Controller::reset, py::arg("t0"), py::arg("x0"),
            "A fresh controller: the start-up solve at t0 from x0; returns the six thrusts [N]")
       .def("update", &Controller::update, py::arg("t"), py::arg("x"),
@@ -203,7 +266,7 @@ attitude model. It is the same solver `hexmpc run` flies. A failed update raises
       .def_property_readonly("dt", [](const Controller& c) { return c.scenario().controller.dt; },
                              "The control sample period [s] the solver advances by at every update")
       .def_property_readonly("t", &Controller::t, "The last sample's time [s]")
-      .def_property_readonly("thrusts", [](const Controller& c) { return to_numpy(c.last().thrusts); }, "The last command [N]")
+      .def_property_readonly("thrusts", [](const Controller& c) { return Thrusts(c.last().thrusts); }, "The last command [N]")
       .def_property_readonly("status", [](const Controller& c) { return c.started() ? status_name(c.last().status) : "not_started"; },
                              "ok, diverged or singular (the last update); not_started before reset")
       .def_property_readonly("message", [](const Controller& c) { return c.last().message; })
@@ -223,7 +286,7 @@ saturation, the sensors and the disturbances, one control sample at a time, as `
     while not p.done:
         u = controller(p.t, p.measure())   # once per sample, before step
         p.step(u)                          # to t + dt; returns the true state)")
-      .def(py::init<const py::object&, const py::object&, const py::object&>(), py::arg("scenario"),
+      .def(py::init<const py::object&, const py::object&, const std::optional<State>&>(), py::arg("scenario"),
            py::arg("set") = py::none(), py::arg("x0") = py::none())
       .def("reset", &Plant::reset, py::arg("x0") = py::none(), "Back to t = 0 at x0 (default: the scenario's); returns the state")
       .def("measure", &Plant::measure, "The sensors' reading at this sample (the true state with ideal sensors)")
@@ -234,15 +297,18 @@ saturation, the sensors and the disturbances, one control sample at a time, as `
       .def_property_readonly("dt", [](const Plant& p) { return p.scenario().simulation.dt; })
       .def_property_readonly("duration", [](const Plant& p) { return p.scenario().simulation.duration; })
       .def_property_readonly("done", &Plant::done, "The scenario's duration is reached")
-      .def_property_readonly("state", [](const Plant& p) { return to_numpy(p.cvode().state()); }, "The true state (13)")
-      .def_property_readonly("applied", [](const Plant& p) { return to_numpy(p.applied()); },
+      .def_property_readonly("state", [](const Plant& p) { return State(p.state()); }, "The true state (13)")
+      .def_property_readonly("applied", [](const Plant& p) { return Thrusts(p.applied()); },
                              "The rotors' set-points of the last step: the command clipped, stopped rotors at their thrust")
-      .def_property_readonly("thrusts", [](const Plant& p) { return to_numpy(p.cvode().rotor_thrusts(p.applied())); },
-                             "What the rotors produce now for those set-points (efficiency, rotor lag)")
-      .def_property_readonly("disturbance_force", [](const Plant& p) { return to_numpy(p.disturbances().force()); })
-      .def_property_readonly("disturbance_torque", [](const Plant& p) { return to_numpy(p.disturbances().torque()); })
-      .def_property_readonly("integrator_steps", [](const Plant& p) { return p.cvode().steps(); })
-      .def_property_readonly("saturated_samples", [](const Plant& p) { return p.actuators().saturation().saturated_samples; });
+      .def_property_readonly("thrusts", [](const Plant& p) { return Thrusts(p.thrusts()); },
+                             "What the rotors produce now (at t) for the last set-points (efficiency, rotor lag)")
+      .def_property_readonly("disturbance_force", [](const Plant& p) { return Vec3(p.force()); },
+                             "The last step's external force (world frame) [N]")
+      .def_property_readonly("disturbance_torque", [](const Plant& p) { return Vec3(p.torque()); },
+                             "The last step's external torque (body frame) [N m]")
+      .def_property_readonly("integrator_steps", &Plant::integrator_steps, "CVODE's internal steps so far")
+      .def_property_readonly("saturated_samples", &Plant::saturated_samples,
+                             "Steps in which the actuators clipped a working rotor's command");
 }
 
 }  // namespace hexmpc::python

@@ -58,6 +58,15 @@ void bind_errors(py::module_& m) {
       PyErr_SetObject(types().input, error.ptr());
     } catch (const io::OutputError& e) {
       PyErr_SetString(types().output, e.what());
+    } catch (const py::error_already_set&) {
+      throw;  // a Python error already: pybind11 restores it
+    } catch (const py::builtin_exception&) {
+      throw;  // ValueError, TypeError ... as pybind11 raises them
+    } catch (const std::bad_alloc&) {
+      throw;  // MemoryError
+    } catch (const std::exception& e) {
+      // Anything else the core throws is a bug (the CLI's exit code 1: an internal error).
+      PyErr_SetString(types().base, e.what());
     }
   });
 }

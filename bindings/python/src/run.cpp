@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <sstream>
 
 #include "common.hpp"
 #include "io/equilibrium_request.hpp"
@@ -54,8 +55,9 @@ py::dict trace_columns(const py::object& self) {
   py::dict out;
   const auto& names = r.trace->columns();
   const auto rows = static_cast<py::ssize_t>(r.trace->rows()), cols = static_cast<py::ssize_t>(names.size());
-  for (py::ssize_t c = 0; c < cols; ++c) {
-    out[py::str(names[static_cast<std::size_t>(c)])] = strided_view(r.trace->values().data() + c, rows, cols, self);
+  const py::array whole = trace_array(self);
+  for (py::ssize_t c = 0; c < cols; ++c) {  // numpy's own column views of the one buffer
+    out[py::str(names[static_cast<std::size_t>(c)])] = whole[py::make_tuple(py::slice(0, rows, 1), c)];
   }
   return out;
 }
@@ -90,12 +92,13 @@ std::shared_ptr<RunResult> run(const py::object& scenario, const py::object& set
   result->warnings = rep.warnings;
   for (const auto& w : rep.warnings) warn(s.source + ": " + w);
   if (check) {
-    const std::string what = s.name + ": " + result->status + " at t = " + std::to_string(rep.record.outcome.t) + " s" +
-                             (result->message.empty() ? "" : " (" + result->message + ")");
+    std::ostringstream what;  // as the CLI's line
+    what << s.name << ": " << result->status << " at t = " << rep.record.outcome.t << " s";
+    if (!result->message.empty()) what << " (" << result->message << ")";
     if (rep.status == io::RunVerdict::diverged || rep.status == io::RunVerdict::singular) {
-      raise_with_result(errors().numerical, what, py::cast(result));
+      raise_with_result(errors().numerical, what.str(), py::cast(result));
     }
-    if (rep.status == io::RunVerdict::integrator_failed) raise_with_result(errors().integrator, what, py::cast(result));
+    if (rep.status == io::RunVerdict::integrator_failed) raise_with_result(errors().integrator, what.str(), py::cast(result));
   }
   return result;
 }
@@ -107,14 +110,14 @@ py::object validate(const py::object& scenario, const py::object& set, bool trac
   return pyjson::from_json(s.resolved);
 }
 
-py::object equilibrium(const py::object& failure_case, const py::object& stopped, const py::object& airframe,
-                       const py::object& u_max, const std::string& drag, int starts) {
+py::object equilibrium(std::optional<int> failure_case, std::optional<std::vector<int>> stopped,
+                       const py::object& airframe, std::optional<double> u_max, const std::string& drag, int starts) {
   io::EquilibriumRequest q;
-  if (!failure_case.is_none()) q.failure_case = failure_case.cast<int>();
-  if (!stopped.is_none()) q.stopped = stopped.cast<std::vector<int>>();
-  if (py::isinstance<py::dict>(airframe)) q.airframe = pyjson::to_json(airframe);
+  q.failure_case = failure_case;
+  q.stopped = std::move(stopped);
+  if (py::isinstance<py::dict>(airframe)) q.airframe = to_document(airframe, "<airframe>");
   else if (!airframe.is_none()) q.airframe_file = fspath(airframe);
-  if (!u_max.is_none()) q.u_max = u_max.cast<double>();
+  q.u_max = u_max;
   q.drag = drag;
   q.starts = starts;
   io::EquilibriumReport rep;

@@ -3,6 +3,8 @@
 #include <charconv>
 #include <filesystem>
 #include <limits>
+#include <optional>
+#include <tuple>
 
 #include "batch/expansion.hpp"
 #include "batch/results_csv.hpp"
@@ -54,29 +56,29 @@ py::dict read_table(const std::string& file) {
   return out;
 }
 
-std::shared_ptr<SweepResult> sweep(const py::object& spec_arg, const py::object& out, const py::object& jobs,
-                                   const py::object& shard, const py::object& ids, const std::string& traces,
-                                   bool allow_large) {
+/// `shard`: None (from SLURM_ARRAY_TASK_ID/_COUNT in a Slurm job array, else 1/1, as the CLI),
+/// "K/N", or (K, N).
+std::pair<int, int> shard_of(const py::object& shard) {
+  if (shard.is_none()) return batch::parse_shard("");
+  if (py::isinstance<py::str>(shard)) return batch::parse_shard(shard.cast<std::string>());
+  const auto kn = shard.cast<std::pair<int, int>>();
+  return batch::parse_shard(std::to_string(kn.first) + "/" + std::to_string(kn.second));
+}
+
+std::shared_ptr<SweepResult> sweep(const py::object& spec_arg, const py::object& out, std::optional<unsigned> jobs,
+                                   const py::object& shard, std::optional<std::vector<std::string>> ids,
+                                   const std::string& traces, bool allow_large) {
   batch::SweepSpec spec = py::isinstance<py::dict>(spec_arg)
-                              ? batch::parse_sweep_spec(pyjson::to_json(spec_arg), "<dict>", std::filesystem::current_path())
+                              ? batch::parse_sweep_spec(to_document(spec_arg, "<dict>"), "<dict>", std::filesystem::current_path())
                               : batch::load_sweep_spec(std::filesystem::path(fspath(spec_arg)));
   if (const std::string refused = io::check_sweep(batch::count_runs(spec), 0, 0, {}, allow_large); !refused.empty()) {
     throw io::InputError(spec.file, "", "refused: " + refused);
   }
   batch::SweepOptions o;
   o.out_dir = fspath(out);
-  o.jobs = jobs.is_none() ? batch::default_jobs() : jobs.cast<unsigned>();
-  if (o.jobs < 1) throw io::InputError("", "jobs", "expected a positive number of parallel runs");
-  if (!shard.is_none()) {
-    const auto kn = shard.cast<std::pair<int, int>>();
-    if (kn.second < 1 || kn.first < 1 || kn.first > kn.second) {
-      throw io::InputError("", "shard", "expected (K, N) with 1 <= K <= N, got (" + std::to_string(kn.first) + ", " +
-                                            std::to_string(kn.second) + ")");
-    }
-    o.shard_k = kn.first;
-    o.shard_n = kn.second;
-  }
-  if (!ids.is_none()) o.only_ids = ids.cast<std::vector<std::string>>();
+  o.jobs = jobs && *jobs ? *jobs : batch::default_jobs();
+  std::tie(o.shard_k, o.shard_n) = shard_of(shard);
+  if (ids) o.only_ids = std::move(*ids);
   if (traces == "all") o.traces = batch::TraceMode::all;
   else if (traces == "failed") o.traces = batch::TraceMode::failed;
   else if (traces != "none") throw io::InputError("", "traces", "expected none, all or failed, got '" + traces + "'");
@@ -96,6 +98,9 @@ std::shared_ptr<SweepResult> sweep(const py::object& spec_arg, const py::object&
     return batch::run_sweep(spec, e, with_stop);
   });
   result->results_file = result->report.results_file.string();
+  if (result->report.torn_line_dropped) {
+    warn(result->results_file + ": a torn last line was dropped (its run was re-run)");
+  }
   return result;
 }
 
@@ -129,8 +134,9 @@ void bind_sweep(py::module_& m) {
         R"(Runs a sweep as `hexmpc sweep SPEC --out OUT` does (resumable: runs already in OUT/results.csv
 are skipped) and returns a SweepResult; its .table (or .frame() with pandas) is results.csv.
 
-spec: a sweep file or a dict of the same schema (docs/sweeps.md). jobs: runs in parallel (default:
-the hardware threads). shard: (K, N) runs every N-th run from the K-th. ids: only these run ids.
+spec: a sweep file or a dict of the same schema (docs/sweeps.md). jobs: runs in parallel (None or 0,
+the default: the hardware threads). shard: "K/N" or (K, N) runs every N-th run from the K-th (default:
+the Slurm job array's task, else all). ids: only these run ids.
 traces: "none", "all" or "failed" (OUT/runs/<id>/). Raises InputError or OutputError; a run that
 fails is a row with its status, not an exception. The GIL is released while the runs fly.)");
 }
