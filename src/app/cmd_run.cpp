@@ -99,13 +99,9 @@ void add_run_command(CLI::App& app, CommandContext& ctx) {
       io::Scenario s;
       try {
         s = io::load_scenario(args->scenario, args->sets);
+        io::require_within_limits(s, !args->no_trace, args->allow_large);
       } catch (const io::InputError& e) {
         ctx.err << "hexmpc run: " << e.what() << "\n";
-        return kExitBadInput;
-      }
-      if (const std::string refused = io::check_run(s, io::estimate_run(s, !args->no_trace), {}, args->allow_large);
-          !refused.empty()) {
-        ctx.err << "hexmpc run: " << args->scenario << ": refused: " << refused << "\n";
         return kExitBadInput;
       }
       io::RunOptions opt;
@@ -171,11 +167,7 @@ void add_validate_command(CLI::App& app, CommandContext& ctx) {
     ctx.action = [&ctx, file, sets, print, no_trace, allow_large]() -> int {
       try {
         const io::Scenario s = io::load_scenario(*file, *sets);
-        if (const std::string refused = io::check_run(s, io::estimate_run(s, !*no_trace), {}, *allow_large);
-            !refused.empty()) {
-          ctx.err << "hexmpc validate: " << *file << ": refused: " << refused << "\n";
-          return kExitBadInput;
-        }
+        io::require_within_limits(s, !*no_trace, *allow_large);
         for (const auto& w : io::feasibility_warnings(s)) ctx.err << "hexmpc validate: warning: " << *file << ": " << w << "\n";
         if (*print) {
           ctx.out << s.resolved.dump(2) << "\n";

@@ -39,7 +39,7 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
                   "Run only shard K of N (every N-th run), e.g. 2/8; default from SLURM_ARRAY_TASK_ID/COUNT, else 1/1");
   sub->add_option("--id", args->ids, "Run only this run id (repeatable), e.g. one line of --list");
   sub->add_option("--traces", args->traces, "Per-run DIR/runs/<id>/ trace.csv and summary.json: none, all or failed")
-      ->check(CLI::IsMember({"none", "all", "failed"}));
+      ->check(CLI::IsMember(names_of(batch::kTraceModeNames)));
   sub->add_flag("--list", args->list, "Print the run ids (of the shard), one per line, and run nothing");
   sub->add_flag("--quiet,-q", args->quiet, "Print nothing on success");
   sub->add_flag("--allow-large", args->allow_large,
@@ -81,9 +81,7 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
       o.shard_k = k;
       o.shard_n = n;
       o.only_ids = args->ids;
-      o.traces = args->traces == "all" ? batch::TraceMode::all
-                 : args->traces == "failed" ? batch::TraceMode::failed
-                                            : batch::TraceMode::none;
+      o.traces = *value_named(batch::kTraceModeNames, args->traces);  // CLI11 checked the name
       {
         std::vector<const batch::RunSpec*> selected;
         try {

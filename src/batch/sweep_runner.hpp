@@ -12,10 +12,14 @@
 
 #include "batch/expansion.hpp"
 #include "batch/sweep_spec.hpp"
+#include "model/named_enum.hpp"
 
 namespace hexmpc::batch {
 
 enum class TraceMode { none, all, failed };
+/// Their names (hexmpc sweep --traces, hexmpc.sweep(traces=)).
+inline constexpr NameTable<TraceMode, 3> kTraceModeNames{
+    {{TraceMode::none, "none"}, {TraceMode::all, "all"}, {TraceMode::failed, "failed"}}};
 
 struct SweepOptions {
   std::filesystem::path out_dir;

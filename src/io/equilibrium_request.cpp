@@ -51,17 +51,17 @@ std::vector<int> parse_rotor_list(const std::string& text) {
 
 EquilibriumReport solve_equilibrium(const EquilibriumRequest& q) {
   if (q.failure_case.has_value() == q.stopped.has_value()) {
-    throw InputError("", "", "give exactly one of --case N or --stopped LIST");
+    throw InputError("", "", "give exactly one of " + q.names.give_one_of);
   }
   if (q.drag != "omega3" && q.drag != "psidot") {
-    throw InputError("", "--drag", "expected omega3 or psidot, got '" + q.drag + "'");
+    throw InputError("", q.names.drag, "expected omega3 or psidot, got '" + q.drag + "'");
   }
-  if (q.starts < 1) throw InputError("", "--starts", "expected a positive number, got " + std::to_string(q.starts));
+  if (q.starts < 1) throw InputError("", q.names.starts, "expected a positive number, got " + std::to_string(q.starts));
   EquilibriumReport rep;
   try {
     rep.failure = q.failure_case ? model::RotorFailure::paper_case(*q.failure_case) : model::RotorFailure::stopped(*q.stopped);
   } catch (const ParameterError& e) {
-    throw InputError("", q.failure_case ? "--case" : "--stopped", e.what());
+    throw InputError("", q.failure_case ? q.names.failure_case : q.names.stopped, e.what());
   }
   model::AirframeParameters p;
   // The paper flies cases 1-3 with u_max = 6 N and cases 4-7 with 12 N (Sec. 4.1).
@@ -78,7 +78,7 @@ EquilibriumReport solve_equilibrium(const EquilibriumRequest& q) {
     const double paper_u_max = p.u_max;
     const bool has_u_max = j.is_object() && j.contains("u_max");
     p = parse_airframe(j, file, "");
-    if (has_u_max) rep.u_max_source = "airframe file";
+    if (has_u_max) rep.u_max_source = q.airframe_file.empty() ? "airframe" : "airframe file";
     else p.u_max = paper_u_max;
     try {
       model::Airframe check(p);
@@ -88,12 +88,12 @@ EquilibriumReport solve_equilibrium(const EquilibriumRequest& q) {
   }
   if (q.u_max) {
     p.u_max = *q.u_max;
-    rep.u_max_source = "--u-max";
+    rep.u_max_source = "--u-max";  // the same report from the CLI and from Python
   }
   try {
     const model::Airframe check(p);
   } catch (const ParameterError& e) {
-    throw InputError("", "--u-max", e.what());
+    throw InputError("", q.names.u_max, e.what());
   }
   rep.airframe = p;
   rep.settings.drag = q.drag == "psidot" ? equilibrium::DragForm::euler_psi_dot : equilibrium::DragForm::yaw_rate_w3;

@@ -13,8 +13,15 @@
 
 namespace hexmpc::io {
 
-/// What was asked, as the command line gives it. Errors name the option ("--case", "--u-max").
+/// How messages name the request's options: the CLI's by default, the Python keywords there.
+struct EquilibriumOptionNames {
+  std::string failure_case = "--case", stopped = "--stopped", u_max = "--u-max", drag = "--drag", starts = "--starts";
+  std::string give_one_of = "--case N or --stopped LIST";
+};
+
+/// What was asked. Errors name the option (`names`).
 struct EquilibriumRequest {
+  EquilibriumOptionNames names;
   std::optional<int> failure_case;          // --case 0..7
   std::optional<std::vector<int>> stopped;  // --stopped 1,6 (empty: none)
   std::string airframe_file;                // --airframe FILE (JSON object with /airframe's keys)

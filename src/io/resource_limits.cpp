@@ -1,5 +1,7 @@
 #include "io/resource_limits.hpp"
 
+#include "io/errors.hpp"
+
 #include <cmath>
 #include <cstdio>
 
@@ -127,6 +129,11 @@ std::string check_sweep(double runs, double trace_bytes, double memory_bytes, co
            "; lower --jobs, /controller/N or /controller/kmax, or pass --allow-large";
   }
   return "";
+}
+
+void require_within_limits(const Scenario& s, bool write_trace, bool allow_large) {
+  const std::string refused = check_run(s, estimate_run(s, write_trace), {}, allow_large);
+  if (!refused.empty()) throw InputError(s.source, "", "refused: " + refused);
 }
 
 }  // namespace hexmpc::io

@@ -51,6 +51,10 @@ std::string format_bytes(double bytes);
 /// beyond kMaxSamples are refused even with allow_large.
 std::string check_run(const Scenario& s, const ResourceEstimate& e, const ResourceLimits& limits, bool allow_large);
 
+/// check_run with the default limits, as `hexmpc run` and `validate` (and the Python module)
+/// apply it: throws InputError(s.source, "", "refused: ...") when the run is refused.
+void require_within_limits(const Scenario& s, bool write_trace, bool allow_large);
+
 /// Checks a whole sweep: `runs` runs (of the shard) writing `trace_bytes` of traces together,
 /// `memory_bytes` at once (the largest run times the jobs in parallel). Same contract as check_run.
 std::string check_sweep(double runs, double trace_bytes, double memory_bytes, const ResourceLimits& limits,

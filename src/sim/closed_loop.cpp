@@ -62,11 +62,10 @@ RunRecord run_closed_loop(const PlantSettings& p, Actuators& actuators, Controll
 
   CvodePlant plant(p, s.integrator, 0.0, x0);
   Disturbances disturbances(p.disturbance, s.dt);
-  // Sample times are k * dt (not accumulated sums) so the grid does not drift.
-  const long samples = static_cast<long>(std::llround(s.duration / s.dt));
+  const long samples = sample_count(s);
   Controller::State x = x0;
   for (long k = 0; k <= samples; ++k) {
-    const double t = (k == samples) ? s.duration : static_cast<double>(k) * s.dt;
+    const double t = sample_time(k, samples, s);
     rec.metrics.add(t, x);
     for (auto& w : rec.windows) w.add(t, x);
     const Controller::State& reading = sensors.measure(t, x);
@@ -112,7 +111,7 @@ RunRecord run_closed_loop(const PlantSettings& p, Actuators& actuators, Controll
       rec.outcome.message = "interrupted by a signal";
       break;
     }
-    const double t_next = (k + 1 == samples) ? s.duration : static_cast<double>(k + 1) * s.dt;
+    const double t_next = sample_time(k + 1, samples, s);
     try {
       plant.advance(t_next, applied, disturbances.force(), disturbances.torque());
     } catch (const IntegratorError& e) {

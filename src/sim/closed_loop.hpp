@@ -3,6 +3,7 @@
 // state, ask the controller for thrusts, apply them through the actuators, integrate the plant
 // over the sample with the thrusts held, and log the row.
 #include <atomic>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,13 @@ struct ClosedLoopSettings {
   SensorSettings sensors;                   // what the controller sees (default: the true state)
   std::vector<WindowMetrics::Spec> windows;  // figures over parts of the run (true state)
 };
+
+/// The control samples of a run: k = 0 .. sample_count(s), at t_k = k dt (products, not sums, so
+/// the grid does not drift), the last one at the duration.
+inline long sample_count(const ClosedLoopSettings& s) { return static_cast<long>(std::llround(s.duration / s.dt)); }
+inline double sample_time(long k, long samples, const ClosedLoopSettings& s) {
+  return k == samples ? s.duration : static_cast<double>(k) * s.dt;
+}
 
 enum class RunStatus { completed, diverged, singular, integrator_failed, interrupted };
 const char* to_string(RunStatus s);

@@ -4,7 +4,6 @@
 
 #include "io/errors.hpp"
 #include "io/json_reader.hpp"
-#include "io/resource_limits.hpp"
 
 namespace hexmpc::python {
 
@@ -34,11 +33,6 @@ io::Scenario load_scenario(const py::object& scenario, const py::object& set) {
     for (const auto& item : set) io::apply_override(doc, py::str(item).cast<std::string>(), file);
   }
   return io::parse_scenario(doc, file, in_memory ? std::filesystem::current_path() : std::filesystem::path(file).parent_path());
-}
-
-void check_limits(const io::Scenario& s, bool trace, bool allow_large) {
-  const std::string refused = io::check_run(s, io::estimate_run(s, trace), {}, allow_large);
-  if (!refused.empty()) throw io::InputError(s.source, "", "refused: " + refused);
 }
 
 void warn(const std::string& message) { py::module_::import("warnings").attr("warn")(message); }

@@ -42,9 +42,6 @@ nlohmann::json to_document(const py::handle& object, const std::string& file);
 /// one "/pointer=VALUE" string as for --set, a list of them, or a dict {"/pointer": value} (values
 /// as JSON, so NaN stays NaN). Throws io::InputError, raised as hexmpc.InputError.
 io::Scenario load_scenario(const py::object& scenario, const py::object& set);
-/// The CLI's limits on the trace and the controller's memory (README: Limits): a refused run
-/// raises InputError ("refused: ...") as `hexmpc run` exits 2.
-void check_limits(const io::Scenario& s, bool trace, bool allow_large);
 /// warnings.warn(message) (UserWarning), as the CLI prints "warning: ..." on stderr.
 void warn(const std::string& message);
 

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "common.hpp"
+#include "io/resource_limits.hpp"
 #include "io/controller_factory.hpp"
 #include "sim/actuators.hpp"
 #include "sim/closed_loop.hpp"
@@ -54,7 +55,7 @@ std::string at_time(double t) {
 class Controller {
  public:
   Controller(const py::object& scenario, const py::object& set, bool allow_large) : s_(load_scenario(scenario, set)) {
-    check_limits(s_, false, allow_large);
+    io::require_within_limits(s_, false, allow_large);
     const auto eq = io::failure_equilibrium(s_);
     for (const auto& w : io::feasibility_warnings(s_, eq)) warn(s_.source + ": " + w);
     yaw_ = io::resolve_yaw_rate(s_, eq);
@@ -150,7 +151,7 @@ class Plant {
  public:
   Plant(const py::object& scenario, const py::object& set, const std::optional<State>& x0)
       : s_(load_scenario(scenario, set)) {
-    samples_ = std::llround(s_.simulation.duration / s_.simulation.dt);
+    samples_ = sim::sample_count(s_.simulation);
     reset(x0);
   }
 
@@ -170,7 +171,7 @@ class Plant {
   }
 
   /// The sample time t_k = k dt (the last one: the duration).
-  double time(long k) const { return k == samples_ ? s_.simulation.duration : static_cast<double>(k) * s_.simulation.dt; }
+  double time(long k) const { return sim::sample_time(k, samples_, s_.simulation); }
   double t() const { return time(k_); }
   long k() const { return k_; }
   bool done() const { return k_ >= samples_; }

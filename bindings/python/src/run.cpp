@@ -1,12 +1,12 @@
 // hexmpc.run, hexmpc.validate and hexmpc.equilibrium: the CLI's run, validate and equilibrium
 // through the same functions of io/ (run_scenario, load_scenario, solve_equilibrium).
-#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <sstream>
 
 #include "common.hpp"
+#include "io/resource_limits.hpp"
 #include "io/equilibrium_request.hpp"
 #include "io/errors.hpp"
 #include "io/run_scenario.hpp"
@@ -65,7 +65,7 @@ py::dict trace_columns(const py::object& self) {
 std::shared_ptr<RunResult> run(const py::object& scenario, const py::object& set, bool trace, const py::object& out,
                                bool check, bool allow_large) {
   const io::Scenario s = load_scenario(scenario, set);
-  check_limits(s, trace, allow_large);
+  io::require_within_limits(s, trace, allow_large);
   io::RunOptions opt;
   auto result = std::make_shared<RunResult>();
   result->name = s.name;
@@ -75,9 +75,9 @@ std::shared_ptr<RunResult> run(const py::object& scenario, const py::object& set
   }
   opt.write_trace = trace;
   if (trace && s.output.trace) {
-    const long samples = std::lround(s.simulation.duration / s.simulation.dt) + 1;
+    const long rows = sim::sample_count(s.simulation) + 1;
     result->trace = std::make_shared<io::TraceBuffer>(s.output.trace_every,
-                                                      static_cast<std::size_t>(samples / s.output.trace_every + 2));
+                                                      static_cast<std::size_t>(rows / s.output.trace_every + 2));
     opt.memory_trace = result->trace.get();
   }
   // The run touches no Python object; Ctrl-C stops it after the sample in flight.
@@ -105,7 +105,7 @@ std::shared_ptr<RunResult> run(const py::object& scenario, const py::object& set
 
 py::object validate(const py::object& scenario, const py::object& set, bool trace, bool allow_large) {
   const io::Scenario s = load_scenario(scenario, set);
-  check_limits(s, trace, allow_large);
+  io::require_within_limits(s, trace, allow_large);
   for (const auto& w : io::feasibility_warnings(s)) warn(s.source + ": " + w);
   return pyjson::from_json(s.resolved);
 }
@@ -120,20 +120,11 @@ py::object equilibrium(std::optional<int> failure_case, std::optional<std::vecto
   q.u_max = u_max;
   q.drag = drag;
   q.starts = starts;
+  q.names = {"case", "stopped", "u_max", "drag", "starts", "case= or stopped="};
   io::EquilibriumReport rep;
-  try {
+  {
     py::gil_scoped_release release;
     rep = io::solve_equilibrium(q);
-  } catch (const io::InputError& e) {
-    // The same checks as the CLI's; the options by their keyword names here.
-    static const std::vector<std::pair<std::string, std::string>> keywords{
-        {"--case", "case"}, {"--stopped", "stopped"}, {"--u-max", "u_max"}, {"--drag", "drag"}, {"--starts", "starts"}};
-    std::string path = e.path(), message = e.message();
-    for (const auto& [option, keyword] : keywords) {
-      if (path == option) path = keyword;
-    }
-    if (message == "give exactly one of --case N or --stopped LIST") message = "give exactly one of case= or stopped=";
-    throw io::InputError(e.file(), path, message);
   }
   py::object report = pyjson::from_json(io::to_json(rep));
   if (rep.result.status == equilibrium::Status::no_equilibrium_within_bounds) {

@@ -79,9 +79,9 @@ std::shared_ptr<SweepResult> sweep(const py::object& spec_arg, const py::object&
   o.jobs = jobs && *jobs ? *jobs : batch::default_jobs();
   std::tie(o.shard_k, o.shard_n) = shard_of(shard);
   if (ids) o.only_ids = std::move(*ids);
-  if (traces == "all") o.traces = batch::TraceMode::all;
-  else if (traces == "failed") o.traces = batch::TraceMode::failed;
-  else if (traces != "none") throw io::InputError("", "traces", "expected none, all or failed, got '" + traces + "'");
+  const auto mode = value_named(batch::kTraceModeNames, traces);
+  if (!mode) throw io::InputError("", "traces", "expected none, all or failed, got '" + traces + "'");
+  o.traces = *mode;
   const batch::Expansion e = batch::expand(spec);
   if (const std::string refused = batch::check_sweep_limits(batch::select_runs(e, o.shard_k, o.shard_n, o.only_ids),
                                                             o.traces, o.jobs, allow_large);
