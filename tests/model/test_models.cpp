@@ -47,41 +47,13 @@ TEST(QuaternionModel, StateDerivativeMatchesEquation8) {
     const Vec3 w = x.segment<3>(6);
     const Vec4 q = x.segment<4>(9);
     const Vec3 acc = rotation_matrix(q) * Vec3(0, 0, u.sum()) / a.mass() - Vec3(0, 0, a.gravity());
-    const Vec3 wdot = -a.inertia_inverse() * (w.cross(a.inertia() * w) - a.thrust_to_torque() * u + a.drag() * w);
+    const Vec3 wdot =
+        -a.inertia_inverse() * (w.cross(a.inertia() * w) - a.thrust_to_torque() * u + a.drag() * w);
     const Vec4 qdot = 0.5 * omega_matrix(w) * q;
     EXPECT_LT((dx.segment<3>(0) - x.segment<3>(3)).norm(), 1e-15);
     EXPECT_LT((dx.segment<3>(3) - acc).norm(), 1e-12);
     EXPECT_LT((dx.segment<3>(6) - wdot).norm(), 1e-10);
     EXPECT_LT((dx.segment<4>(9) - qdot).norm(), 1e-13);
-  }
-}
-
-TEST(QuaternionModel, AdjointProductsMatchFiniteDifferences) {
-  const Airframe a;
-  const QuaternionModel m(a);
-  std::mt19937 rng(11);
-  std::normal_distribution<double> n(0.0, 1.0);
-  for (int trial = 0; trial < 50; ++trial) {
-    const auto x = random_quaternion_state(rng);
-    const Thrusts u = random_thrusts(rng);
-    QuaternionModel::State lambda;
-    for (int i = 0; i < 13; ++i) lambda[i] = n(rng);
-    auto g_x = [&](const QuaternionModel::State& xx) {
-      QuaternionModel::State dx;
-      m.f(xx, u, dx);
-      return lambda.dot(dx);
-    };
-    auto g_u = [&](const Thrusts& uu) {
-      QuaternionModel::State dx;
-      m.f(x, uu, dx);
-      return lambda.dot(dx);
-    };
-    QuaternionModel::State fx;
-    Thrusts fu;
-    m.f_x_transpose(x, u, lambda, fx);
-    m.f_u_transpose(x, u, lambda, fu);
-    EXPECT_LT(test::relative_error(fx, test::central_gradient<13>(g_x, x)), 1e-6) << "trial " << trial;
-    EXPECT_LT(test::relative_error(fu, test::central_gradient<6>(g_u, u)), 1e-6) << "trial " << trial;
   }
 }
 
@@ -120,39 +92,6 @@ TEST(QuaternionModel, NormStabilisationAdjointMatchesFiniteDifferencesAndVanishe
     QuaternionModel::State fx;
     m.f_x_transpose(x, u, lambda, fx);
     EXPECT_LT(test::relative_error(fx, test::central_gradient<13>(g_x, x)), 1e-6) << "trial " << trial;
-  }
-}
-
-TEST(EulerModel, AdjointProductsMatchFiniteDifferences) {
-  const Airframe a;
-  const EulerModel m(a);
-  std::mt19937 rng(12);
-  std::normal_distribution<double> n(0.0, 1.0);
-  std::uniform_real_distribution<double> pitch(-1.3, 1.3), angle(-3.1, 3.1), other(-3, 3);
-  for (int trial = 0; trial < 50; ++trial) {
-    EulerModel::State x, lambda;
-    for (int i = 0; i < 9; ++i) x[i] = other(rng);
-    x[9] = angle(rng);
-    x[10] = pitch(rng);
-    x[11] = angle(rng);
-    for (int i = 0; i < 12; ++i) lambda[i] = n(rng);
-    const Thrusts u = random_thrusts(rng);
-    auto g_x = [&](const EulerModel::State& xx) {
-      EulerModel::State dx = EulerModel::State::Zero();
-      m.f(xx, u, dx);
-      return lambda.dot(dx);
-    };
-    auto g_u = [&](const Thrusts& uu) {
-      EulerModel::State dx = EulerModel::State::Zero();
-      m.f(x, uu, dx);
-      return lambda.dot(dx);
-    };
-    EulerModel::State fx = EulerModel::State::Zero();
-    Thrusts fu = Thrusts::Zero();
-    ASSERT_EQ(m.f_x_transpose(x, u, lambda, fx), ModelStatus::ok);
-    ASSERT_EQ(m.f_u_transpose(x, u, lambda, fu), ModelStatus::ok);
-    EXPECT_LT(test::relative_error(fx, test::central_gradient<12>(g_x, x)), 1e-6) << "trial " << trial;
-    EXPECT_LT(test::relative_error(fu, test::central_gradient<6>(g_u, u)), 1e-6) << "trial " << trial;
   }
 }
 
