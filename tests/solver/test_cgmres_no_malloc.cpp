@@ -1,22 +1,28 @@
-// update() must not allocate. Two independent checks, both armed only around update():
+// update() must not allocate, for every (model, bound policy) pair of sim/registry.hpp (a typed
+// test over the pairs generated from the registries, support/registry_types.hpp) and every solver
+// variant. Two independent checks, both armed only around update():
 //  - Eigen's EIGEN_RUNTIME_NO_MALLOC. Under NDEBUG eigen_assert is a no-op, so this TU defines
 //    eigen_assert to count failures instead. It must come before any header that includes Eigen.
 //  - A replacement global operator new that counts calls while armed (std::vector, new, ...).
 // ODR: other TUs instantiate the same Eigen templates without the check, and the linker may keep
-// their copies. The solver here runs on a model type local to this TU, so every solver and
-// Problem function is this TU's own instantiation, and a positive control (a dynamic Eigen
-// allocation made while armed must be caught) proves the check is live in this binary.
+// their copies. The solver here runs on model types local to this TU (NoMallocModel<M>), so every
+// solver and Problem function is this TU's own instantiation, and a positive control (a dynamic
+// Eigen allocation made while armed must be caught) proves the check is live in this binary.
 #define EIGEN_RUNTIME_NO_MALLOC
 void hexmpc_test_count_eigen_assert_failure();
 #define eigen_assert(x) ((x) ? static_cast<void>(0) : hexmpc_test_count_eigen_assert_failure())
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <new>
+#include <string>
+#include <vector>
 
 #include "solver/cgmres_solver.hpp"
 #include "support/paper_case1.hpp"
+#include "support/registry_types.hpp"
 
 namespace {
 int g_eigen_assert_failures = 0;
@@ -55,18 +61,19 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 namespace hexmpc {
 namespace {
 
-/// The quaternion model under a name of this TU (see the ODR note above).
-struct NoMallocModel : model::QuaternionModel {
-  using QuaternionModel::QuaternionModel;
+/// A registry's model under a name of this TU (see the ODR note above).
+template <class M>
+struct NoMallocModel : M {
+  using M::M;
 };
 
 }  // namespace
 
 namespace ocp {
-template <>
-class StateCost<NoMallocModel> : public StateCost<model::QuaternionModel> {
+template <class M>
+class StateCost<NoMallocModel<M>> : public StateCost<M> {
  public:
-  using StateCost<model::QuaternionModel>::StateCost;
+  using StateCost<M>::StateCost;
 };
 }  // namespace ocp
 
@@ -100,17 +107,18 @@ TEST(CgmresNoMalloc, PositiveControlCatchesAllocations) {
   }
 }
 
-/// Runs 20 updates along a closed loop with both allocation checks armed around update().
-template <class Bounds = ocp::DummyInputBounds>
-void expect_updates_do_not_allocate(const Bounds& bounds, const solver::SolverSettings& s) {
+/// Runs 20 updates along a closed loop from the plant state x0 (the model's view of it) with both
+/// allocation checks armed around update().
+template <class Model, class Bounds>
+void expect_updates_do_not_allocate(const solver::SolverSettings& s, const PlantState& x0) {
   const model::Airframe a;
-  const ocp::Problem<NoMallocModel, Bounds> problem(NoMallocModel{a}, ocp::ThrustBounds{a},
-                                                    model::RotorFailure::paper_case(1), test::paper_case1_weights(),
-                                                    test::paper_case1_references(a), bounds);
-  solver::CgmresSolver<ocp::Problem<NoMallocModel, Bounds>> solver(problem, s);
-  NoMallocModel::State x = test::paper_initial_state();
+  const ocp::Problem<Model, Bounds> problem(Model{a}, ocp::ThrustBounds{a},
+                                            model::RotorFailure::paper_case(1), test::paper_case1_weights(),
+                                            test::paper_case1_references(a), Bounds(ocp::BoundSettings{}));
+  solver::CgmresSolver<ocp::Problem<Model, Bounds>> solver(problem, s);
+  typename Model::State x = Model::from_plant_state(x0);
   solver.initialize(0.0, x);
-  const NoMallocModel plant(a);
+  const Model plant(a);
   int eigen_failures = 0, new_calls = 0;
   for (int k = 0; k < 20; ++k) {
     solver::UpdateResult r;
@@ -120,8 +128,8 @@ void expect_updates_do_not_allocate(const Bounds& bounds, const solver::SolverSe
       eigen_failures += g_eigen_assert_failures;
       new_calls += g_new_calls;
     }
-    ASSERT_EQ(r.status, solver::UpdateStatus::ok);
-    NoMallocModel::State dx;
+    ASSERT_EQ(r.status, solver::UpdateStatus::ok) << "update " << k;
+    typename Model::State dx;
     plant.f(x, solver.control(), dx);
     x += s.dt * dx;
   }
@@ -129,38 +137,57 @@ void expect_updates_do_not_allocate(const Bounds& bounds, const solver::SolverSe
   EXPECT_EQ(new_calls, 0);
 }
 
-TEST(CgmresNoMalloc, UpdateDoesNotAllocate) {
-  expect_updates_do_not_allocate(ocp::DummyInputBounds{}, solver::SolverSettings{});  // Table 5: N = 50, kmax = 5
+/// The paper's initial state x0 of Sec. 4.2, pitched 91.6 degrees.
+PlantState paper_start() { return test::paper_initial_state(); }
+
+/// x0 with a milder tilt, ZYX Euler angles (0.3, -0.2, 0.1) rad: regular for every attitude model
+/// (the paper's start is 1.6 degrees from the Euler model's singularity).
+PlantState mild_start() {
+  PlantState x = test::paper_initial_state();
+  x.segment<4>(9) = model::euler_to_quaternion(Vec3(0.3, -0.2, 0.1));
+  return x;
 }
 
-// The recommended configs' setting: the stage-block preconditioner with the paper's dummy bounds.
-TEST(CgmresNoMalloc, PreconditionedUpdateDoesNotAllocate) {
-  solver::SolverSettings s;
-  s.preconditioner = solver::Preconditioner::stage_block;
-  expect_updates_do_not_allocate(ocp::DummyInputBounds{}, s);
+/// Every (model, bound policy) pair of the registries, on this TU's model types.
+template <class Pair>
+class CgmresNoMallocPairs : public ::testing::Test {
+ protected:
+  using Model = typename Pair::Model;
+  using Bounds = typename Pair::Bounds;
+  static void expect_none(const solver::SolverSettings& s) {
+    expect_updates_do_not_allocate<Model, Bounds>(s, mild_start());
+    if (::testing::Test::HasFatalFailure()) return;
+    expect_updates_do_not_allocate<Model, Bounds>(s, paper_start());
+  }
+};
+TYPED_TEST_SUITE(CgmresNoMallocPairs, test::RegisteredPairs<NoMallocModel>, test::RegistryNames);
+
+TYPED_TEST(CgmresNoMallocPairs, UpdateDoesNotAllocate) {
+  TestFixture::expect_none(solver::SolverSettings{});  // Table 5: N = 50, kmax = 5
 }
 
-TEST(CgmresNoMalloc, PreconditionedFischerBurmeisterUpdateDoesNotAllocate) {
+// The recommended configs' setting: the stage-block preconditioner.
+TYPED_TEST(CgmresNoMallocPairs, PreconditionedUpdateDoesNotAllocate) {
   solver::SolverSettings s;
   s.preconditioner = solver::Preconditioner::stage_block;
-  expect_updates_do_not_allocate(ocp::FischerBurmeisterBounds{}, s);
+  TestFixture::expect_none(s);
 }
 
 // The recommended setting of issue 15: with the safeguard firing at every update (threshold below
 // any residual) and the step limit, the corrections' buffers are allocated up front too.
-TEST(CgmresNoMalloc, SafeguardAndStepLimitDoNotAllocate) {
+TYPED_TEST(CgmresNoMallocPairs, SafeguardAndStepLimitDoNotAllocate) {
   solver::SolverSettings s;
   s.preconditioner = solver::Preconditioner::stage_block;
   s.safeguard_corrections = 2;
   s.safeguard_threshold = 1e-300;
   s.correction_kmax = 10;
   s.step_limit = 1e-3;
-  expect_updates_do_not_allocate(ocp::FischerBurmeisterBounds{}, s);
+  TestFixture::expect_none(s);
 }
 
 // Multiple shooting (X, Lambda as unknowns), with the safeguard firing at every update so that its
 // condensed Newton steps and line search run too.
-TEST(CgmresNoMalloc, MultipleShootingWithSafeguardDoesNotAllocate) {
+TYPED_TEST(CgmresNoMallocPairs, MultipleShootingWithSafeguardDoesNotAllocate) {
   solver::SolverSettings s;
   s.preconditioner = solver::Preconditioner::stage_block;
   s.shooting = solver::Shooting::multiple;
@@ -168,7 +195,14 @@ TEST(CgmresNoMalloc, MultipleShootingWithSafeguardDoesNotAllocate) {
   s.safeguard_threshold = 1e-300;
   s.correction_kmax = 10;
   s.step_limit = 1e-3;
-  expect_updates_do_not_allocate(ocp::FischerBurmeisterBounds{}, s);
+  TestFixture::expect_none(s);
+}
+
+// One instance per registry pair, by name (support/registry_types.hpp).
+TEST(CgmresNoMalloc, CoversEveryRegistryPair) {
+  std::vector<std::string> expected = test::registry_pair_names();
+  std::sort(expected.begin(), expected.end());
+  EXPECT_EQ(test::registered_instances("CgmresNoMallocPairs"), expected);
 }
 
 }  // namespace
