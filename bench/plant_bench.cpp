@@ -73,7 +73,7 @@ BENCHMARK_CAPTURE(bm_plant_sample, projection, Variant::projection)
 // The applied set-points of a closed-loop run, one row per sample.
 class SetPointRecorder : public TraceSink {
  public:
-  void begin(const std::vector<std::string>&) override {}
+  void begin(const TraceSchema&) override {}
   void row(const double* v, std::size_t) override { set_points.push_back(Eigen::Map<const Thrusts>(v + 17)); }
   std::vector<Thrusts> set_points;
 };

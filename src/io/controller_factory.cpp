@@ -4,10 +4,7 @@
 
 #include "io/errors.hpp"
 #include "model/errors.hpp"
-#include "sim/cgmres_controller.hpp"
-#include "sim/open_loop.hpp"
-#include "sim/registry.hpp"
-#include "sim/switching_controller.hpp"
+#include "io/recovery_judge.hpp"
 
 namespace hexmpc::io {
 
@@ -49,42 +46,42 @@ ResolvedYawRate resolve(const Scenario& s, const YawRateReference& in, const mod
   return y;
 }
 
-/// One C/GMRES controller for `rotors` stopped, with the cost `k` and the scenario's solver
-/// settings (the horizon growing at `alpha`).
-std::unique_ptr<sim::Controller> make_cgmres(const Scenario& s, const CostSection& k, const model::RotorFailure& rotors,
-                                             const ResolvedYawRate& yaw, const std::string& path, double alpha) {
-  const CgmresSection& c = s.controller.cgmres;
-  const model::Airframe airframe(s.airframe);
+ocp::CostWeights cost_weights(const CostSection& cost) {
   ocp::CostWeights w;
-  w.state = to_vector<13, ocp::StateWeights>(k.state_weights);
-  w.terminal_state = to_vector<13, ocp::StateWeights>(k.terminal_state_weights);
-  w.input = to_vector<6, Thrusts>(k.input_weights);
-  w.dummy = to_vector<6, Thrusts>(k.dummy_weights);
+  w.state = to_vector<13, ocp::StateWeights>(cost.state_weights);
+  w.terminal_state = to_vector<13, ocp::StateWeights>(cost.terminal_state_weights);
+  w.input = to_vector<6, Thrusts>(cost.input_weights);
+  w.dummy = to_vector<6, Thrusts>(cost.dummy_weights);
+  return w;
+}
+
+ocp::References references(const CostSection& cost, const ResolvedYawRate& yaw) {
   ocp::References r;
-  r.x_ref = to_vector<9, ocp::TranslationalReference>(k.state_reference);
-  r.q_ref = to_vector<4, Vec4>(k.quaternion_reference);
-  r.u_ref = to_vector<6, Thrusts>(k.input_reference);
+  r.x_ref = to_vector<9, ocp::TranslationalReference>(cost.state_reference);
+  r.q_ref = to_vector<4, Vec4>(cost.quaternion_reference);
+  r.u_ref = to_vector<6, Thrusts>(cost.input_reference);
   r.yaw_rate.enabled = yaw.enabled;
   r.yaw_rate.w3bar = yaw.w3bar;
   r.yaw_rate.t_mid = yaw.t_mid;
-  solver::SolverSettings g = c.solver;
-  g.alpha = alpha;
-  const long updates = std::lround(s.simulation.duration / s.controller.dt) + 1;
-  // The attitude model and the bound formulation are compile-time choices of the problem: one
-  // instantiation per pair of registry entries.
-  try {
-    return sim::BoundPolicies::dispatch(c.bounds, [&](auto bound_entry) {
-      using Bounds = typename decltype(bound_entry)::Type;
-      const Bounds bounds(c.bound_settings);
-      return sim::AttitudeModels::dispatch(c.model, [&](auto model_entry) -> std::unique_ptr<sim::Controller> {
-        using Model = typename decltype(model_entry)::Type;
-        return std::make_unique<sim::CgmresController<Model, Bounds>>(airframe, rotors, w, r, g, updates, bounds,
-                                                                       c.model_settings);
-      });
-    });
-  } catch (const ParameterError& e) {
-    throw InputError(s.source, path, std::string(e.field()) + ": " + e.what());
-  }
+  return r;
+}
+
+/// One controller of the scenario's type for `rotors` stopped, with the cost `cost` and the
+/// scenario's settings (a C/GMRES horizon growing at `alpha`).
+ControllerSpec controller_spec(const Scenario& s, const CostSection& cost, const model::RotorFailure& rotors,
+                               const ResolvedYawRate& yaw, const std::string& path, double alpha) {
+  ControllerSpec spec;
+  spec.type = s.controller.type;
+  spec.source = s.source;
+  spec.path = path;
+  spec.settings = s.controller;
+  spec.settings.cgmres.solver.alpha = alpha;
+  spec.airframe = s.airframe;
+  spec.rotors = rotors;
+  spec.weights = cost_weights(cost);
+  spec.references = references(cost, yaw);
+  spec.updates = sim::sample_count(s.simulation) + 1;
+  return spec;
 }
 
 }  // namespace
@@ -110,24 +107,60 @@ std::vector<std::string> feasibility_warnings(const Scenario& s, const std::opti
 
 std::vector<std::string> feasibility_warnings(const Scenario& s) { return feasibility_warnings(s, failure_equilibrium(s)); }
 
-std::unique_ptr<sim::Controller> make_controller(const Scenario& s, const ResolvedYawRate& yaw) {
-  const auto& c = s.controller;
-  if (c.type == ControllerType::open_loop) {
-    if (c.open_loop.schedule_file) return std::make_unique<sim::ScheduledThrusts>(c.open_loop.schedule);
-    return std::make_unique<sim::ConstantThrusts>(*c.open_loop.thrusts);
+ControllerPlan plan_controllers(const Scenario& s, const ResolvedYawRate& yaw) {
+  ControllerPlan plan;
+  const double alpha = s.controller.cgmres.solver.alpha;
+  if (!s.nominal_cost) {
+    plan.primary = controller_spec(s, s.cost, s.failure.rotors, yaw, "/controller", alpha);
+    return plan;
   }
-  const double alpha = c.cgmres.solver.alpha;
-  if (!s.nominal_cost) return make_cgmres(s, s.cost, s.failure.rotors, yaw, "/controller", alpha);
-  // Sec. 5: the six-rotor controller flies first (NO: throughout; FTO: until the switch).
-  const CostSection& n = *s.nominal_cost;
-  // (The parser refuses "equilibrium" here: a six-rotor vehicle hovers without spinning.)
-  const ResolvedYawRate nominal_yaw = resolve(s, n.yaw_rate, model::RotorFailure{}, nullptr);
-  auto nominal = make_cgmres(s, n, model::RotorFailure{}, nominal_yaw, "/nominal_controller", alpha);
-  if (!s.controller_switch.enabled) return nominal;
-  // The controller switched to starts as at t = 0 (Algorithm 1, step 1), its horizon (16)
-  // growing from zero at controller_switch.alpha.
-  auto fault = make_cgmres(s, s.cost, s.failure.rotors, yaw, "/controller", s.controller_switch.alpha);
-  return std::make_unique<sim::SwitchingController>(std::move(nominal), std::move(fault), s.controller_switch.time);
+  // Sec. 5: the six-rotor controller flies first. (The parser refuses "equilibrium" in its yaw-rate
+  // reference: a six-rotor vehicle hovers without spinning.)
+  const ResolvedYawRate nominal_yaw = resolve(s, s.nominal_cost->yaw_rate, model::RotorFailure{}, nullptr);
+  plan.nominal = controller_spec(s, *s.nominal_cost, model::RotorFailure{}, nominal_yaw, "/nominal_controller", alpha);
+  // The controller designed for the failure flies from the switch, its horizon (16) growing from
+  // zero at controller_switch.alpha.
+  plan.primary = controller_spec(s, s.cost, s.failure.rotors, yaw, "/controller",
+                                 s.controller_switch.enabled ? s.controller_switch.alpha : alpha);
+  if (s.controller_switch.enabled) plan.switch_time = s.controller_switch.time;
+  return plan;
+}
+
+std::unique_ptr<sim::Controller> make_controller(const Scenario& s, const ResolvedYawRate& yaw) {
+  return build_controller(plan_controllers(s, yaw));
+}
+
+RunPlan resolve_run(const Scenario& s) {
+  RunPlan plan;
+  const auto eq = failure_equilibrium(s);  // one Appendix B solve for the warnings and Eq. (22)
+  plan.warnings = feasibility_warnings(s, eq);
+  plan.yaw = resolve_yaw_rate(s, eq);
+  plan.controller = plan_controllers(s, plan.yaw);
+  plan.vehicle = resolve_vehicle(s);
+  return plan;
+}
+
+VehiclePlan resolve_vehicle(const Scenario& s) {
+  VehiclePlan plan;
+  plan.plant = s.plant;
+  // The true rotors' range: the plant's (the controller's bounds (18) are /airframe's).
+  plan.actuators = {s.failure.rotors, s.plant.airframe.u_min, s.plant.airframe.u_max, s.failure.stopped_thrust,
+                    s.recovery.t_settle, s.failure.time};
+  plan.loop = s.simulation;
+  if (has_in_flight_failure(s)) plan.loop.windows = failure_windows(s);
+  plan.reference.position = Vec3(s.cost.state_reference[0], s.cost.state_reference[1], s.cost.state_reference[2]);
+  plan.reference.window = s.recovery.window;
+  plan.x0 = s.initial_state.x;
+  return plan;
+}
+
+sim::Actuators build_actuators(const ActuatorSpec& a) {
+  return sim::Actuators(a.rotors, a.u_min, a.u_max, a.stopped, a.settle_time, a.failure_time);
+}
+
+sim::TraceSchema trace_schema(const ControllerPlan& controller, const sim::ClosedLoopSettings& loop,
+                              const sim::PlantSettings& plant) {
+  return sim::trace_schema(controller_trace_columns(controller), loop.sensors, plant.disturbance.active());
 }
 
 }  // namespace hexmpc::io

@@ -31,6 +31,8 @@ struct ResourceEstimate {
   double trace_columns = 0;  // columns of trace.csv
   double trace_bytes = 0;    // estimated size of trace.csv [bytes]
   double memory_bytes = 0;   // estimated memory of the controller and its per-update record [bytes]
+  std::string memory_figures;  // the settings that size it, for a refusal ("N = 50, kmax = 5")
+  std::string memory_advice;   // what lowers it ("lower /controller/N or /controller/kmax")
 };
 
 /// Estimates one run of `s`. `write_trace` is false for --no-trace (output.trace = false is read

@@ -5,6 +5,7 @@
 #include "io/atomic_file.hpp"
 #include "io/trace_csv.hpp"
 #include "sim/actuators.hpp"
+#include "sim/trace_schema.hpp"
 
 namespace hexmpc::io {
 
@@ -29,7 +30,7 @@ std::string row_semantics(const sim::PlantSettings& p) {
 class TeeTrace final : public sim::TraceSink {
  public:
   TeeTrace(sim::TraceSink& a, sim::TraceSink& b) : a_(a), b_(b) {}
-  void begin(const std::vector<std::string>& columns) override {
+  void begin(const sim::TraceSchema& columns) override {
     a_.begin(columns);
     b_.begin(columns);
   }
@@ -42,61 +43,72 @@ class TeeTrace final : public sim::TraceSink {
   sim::TraceSink &a_, &b_;
 };
 
+/// Where the trace goes: trace.csv, memory (the Python module), both or neither.
+struct TraceOutputs {
+  std::unique_ptr<CsvTrace> file;
+  TraceBuffer* memory = nullptr;
+  std::optional<TeeTrace> tee;
+  sim::TraceSink* sink() {
+    if (tee) return &*tee;
+    if (file) return file.get();
+    return memory;
+  }
+};
+
+TraceOutputs open_trace(const Scenario& s, const RunOptions& opt, RunReport& rep) {
+  TraceOutputs out;
+  if (opt.out_dir && opt.write_trace && s.output.trace) {
+    rep.trace_file = *opt.out_dir / "trace.csv";
+    out.file = std::make_unique<CsvTrace>(rep.trace_file, s.output.trace_every);
+  }
+  out.memory = s.output.trace ? opt.memory_trace : nullptr;
+  if (out.file && out.memory) out.tee.emplace(*out.file, *out.memory);
+  return out;
+}
+
+/// Stage 5: the trace committed, its block in the summary, the summary written.
+void write_outputs(const Scenario& s, const RunPlan& plan, const sim::Controller& controller, const RunOptions& opt,
+                   TraceOutputs& trace, RunReport& rep) {
+  if (trace.memory) trace.memory->finish();
+  if (trace.file) trace.file->commit();
+  if (trace.file || trace.memory) {
+    rep.summary["trace"] = {
+        {"file", trace.file ? json(rep.trace_file.filename().string()) : json(nullptr)},
+        {"rows", trace.file ? trace.file->rows_written() : trace.memory->rows_kept()},
+        {"every", s.output.trace_every},
+        {"columns", sim::column_names(sim::trace_schema(controller, plan.vehicle.loop.sensors, plan.vehicle.plant.disturbance.active()))},
+        {"row_semantics", row_semantics(plan.vehicle.plant)}};
+  }
+  if (opt.out_dir) {
+    rep.summary_file = *opt.out_dir / "summary.json";
+    AtomicFile f(rep.summary_file);
+    f.stream() << rep.summary.dump(2) << '\n';
+    f.commit();
+  }
+}
+
 }  // namespace
 
 RunReport run_scenario(const Scenario& s, const RunOptions& opt) {
   RunReport rep;
-  const bool write = opt.out_dir.has_value();
-  if (write) ensure_directory(*opt.out_dir);
-  const bool write_trace = write && opt.write_trace && s.output.trace;
-  std::unique_ptr<CsvTrace> trace;
-  if (write_trace) {
-    rep.trace_file = *opt.out_dir / "trace.csv";
-    trace = std::make_unique<CsvTrace>(rep.trace_file, s.output.trace_every);
-  }
-  TraceBuffer* memory = s.output.trace ? opt.memory_trace : nullptr;
-  std::optional<TeeTrace> tee;
-  if (trace && memory) tee.emplace(*trace, *memory);
-  sim::TraceSink* sink = tee ? static_cast<sim::TraceSink*>(&*tee) : trace ? static_cast<sim::TraceSink*>(trace.get()) : memory;
+  const RunPlan plan = resolve_run(s);  // 1. resolve
+  rep.warnings = plan.warnings;
+  auto controller = build_controller(plan.controller);  // 2. build
+  sim::Actuators actuators = build_actuators(plan.vehicle.actuators);
+  if (opt.out_dir) ensure_directory(*opt.out_dir);
+  TraceOutputs trace = open_trace(s, opt, rep);
 
-  const auto eq = failure_equilibrium(s);  // one Appendix B solve for the warnings and Eq. (22)
-  rep.warnings = feasibility_warnings(s, eq);
-  const ResolvedYawRate yaw = resolve_yaw_rate(s, eq);
-  auto controller = make_controller(s, yaw);
-  // The true rotors' range: the plant's (the controller's bounds (18) are /airframe's).
-  sim::Actuators actuators(s.failure.rotors, s.plant.airframe.u_min, s.plant.airframe.u_max, s.failure.stopped_thrust,
-                           s.recovery.t_settle, s.failure.time);
-  sim::FlightMetrics::Reference ref;
-  ref.position = Vec3(s.cost.state_reference[0], s.cost.state_reference[1], s.cost.state_reference[2]);
-  ref.window = s.recovery.window;
-  sim::ClosedLoopSettings loop = s.simulation;
-  if (has_in_flight_failure(s)) loop.windows = failure_windows(s);
-
-  const auto t0 = std::chrono::steady_clock::now();
-  rep.record = sim::run_closed_loop(s.plant, actuators, *controller, s.initial_state.x, loop, ref, sink,
-                                    opt.interrupt);
+  const auto t0 = std::chrono::steady_clock::now();  // 3. fly
+  rep.record = sim::run_closed_loop(plan.vehicle.plant, actuators, *controller, plan.vehicle.x0, plan.vehicle.loop, plan.vehicle.reference,
+                                    trace.sink(), opt.interrupt);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  bool recovered = false;
+  bool recovered = false;  // 4. judge
   const json recovery = judge_recovery(s, rep.record, recovered);
   rep.status = verdict(s, rep.record, recovered);
   rep.update_us = update_times(*controller);
-  json j = run_summary({s, rep.record, *controller, yaw, rep.status, recovery, wall, rep.warnings, rep.update_us});
-  if (memory) memory->finish();
-  if (write_trace) trace->commit();
-  if (write_trace || memory) {
-    j["trace"] = {{"file", write_trace ? json(rep.trace_file.filename().string()) : json(nullptr)},
-                  {"rows", write_trace ? trace->rows_written() : memory->rows_kept()},
-                  {"every", s.output.trace_every}, {"columns", sim::trace_columns(*controller, s.simulation.sensors, s.plant.disturbance.active())},
-                  {"row_semantics", row_semantics(s.plant)}};
-  }
-  rep.summary = j;
-  if (write) {
-    rep.summary_file = *opt.out_dir / "summary.json";
-    AtomicFile f(rep.summary_file);
-    f.stream() << j.dump(2) << '\n';
-    f.commit();
-  }
+  rep.summary = run_summary({s, rep.record, *controller, plan.yaw, rep.status, recovery, wall, rep.warnings, rep.update_us});
+  write_outputs(s, plan, *controller, opt, trace, rep);  // 5. write
   return rep;
 }
 

@@ -2,10 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <variant>
 
 #include "io/system_info.hpp"
 #include "model/attitude.hpp"
-#include "sim/cgmres_controller.hpp"
+#include "sim/controller.hpp"
 
 namespace hexmpc::io {
 
@@ -19,54 +20,17 @@ json vec(const double* p, int n) {
   return out;
 }
 
-json cgmres_json(const sim::CgmresReport& c) {
-  json g;
-  g["model"] = c.model;
-  g["layout"] = c.stage_layout;
-  g["bounds"] = c.bounds;
-  g["preconditioner"] = name_of(solver::kPreconditionerNames, c.preconditioner);
-  g["working_rotors"] = c.working_rotors;
-  g["decision_dimension"] = c.decision_dimension;
-  g["initial_solve"] = {{"status", solver::to_string(c.initial.status)},
-                        {"converged", c.initial.converged},
-                        {"iterations", c.initial.iterations},
-                        {"residual_norm", c.initial.residual_norm},
-                        {"optimality_error", c.initial.optimality_error}};
-  g["updates"] = c.updates;
-  g["max_opt_error"] = c.max_optimality_error;
-  g["max_opt_error_t"] = c.max_optimality_error_t;
-  g["method"] = name_of(solver::kMethodNames, c.method);
-  g["shooting"] = name_of(solver::kShootingNames, c.shooting);
-  if (c.shooting == solver::Shooting::multiple) {
-    g["max_defect"] = c.max_defect_norm;
-    g["max_defect_t"] = c.max_defect_norm_t;
-  }
-  if (c.step_limit > 0.0) g["step_limit"] = {{"limit", c.step_limit}, {"limited_updates", c.step_limited}};
-  if (c.restart_threshold > 0.0) {
-    g["restart"] = {{"threshold", c.restart_threshold}, {"restarts", c.restarts},
-                    {"first_t", c.restarts > 0 ? json(c.first_restart_t) : json(nullptr)},
-                    {"last_t", c.restarts > 0 ? json(c.last_restart_t) : json(nullptr)}};
-  }
-  if (c.method == solver::Method::converged || c.safeguard_corrections > 0) {
-    const sim::CorrectionStats& k = c.corrections;
-    json n = {{"samples", k.samples}, {"steps", k.steps}, {"gmres_iterations", k.gmres_iterations},
-              {"max_steps", k.max_steps}, {"not_converged", k.not_converged},
-              {"max_final_opt_error", k.max_final_norm}, {"max_final_opt_error_t", k.max_final_norm_t},
-              {"first_t", k.samples > 0 ? json(k.first_t) : json(nullptr)},
-              {"last_t", k.samples > 0 ? json(k.last_t) : json(nullptr)}};
-    if (c.method == solver::Method::converged) {
-      n["tolerance"] = c.solve_tolerance;
-      g["solve"] = n;
-    } else {
-      n["threshold"] = c.safeguard_threshold;
-      n["max_corrections"] = c.safeguard_corrections;
-      g["safeguard"] = n;
-    }
+// A method's report (sim::Report) as the JSON object its names describe: "a/b" is member b of a.
+json figures_json(const sim::Report& figures) {
+  json g = json::object();
+  for (const auto& f : figures) {
+    json& slot = g[json::json_pointer("/" + f.name)];
+    std::visit([&](const auto& v) { slot = v; }, f.value);
   }
   return g;
 }
 
-// The controller's figures: a single C/GMRES phase at the top level; across a switch, every
+// The controller's figures: a single phase's at the top level; across a switch, every
 // phase under "phases" and the one flying at the end at the top level.
 json controller_json(const sim::Controller& controller, const ResolvedYawRate& yaw) {
   json j = {{"name", controller.name()}};
@@ -77,14 +41,14 @@ json controller_json(const sim::Controller& controller, const ResolvedYawRate& y
   }
   const auto phases = controller.phases();
   if (phases.size() == 1) {
-    if (phases[0].cgmres) j.update(cgmres_json(*phases[0].cgmres));
+    j.update(figures_json(phases[0].figures));
     return j;
   }
   json all = json::array();
   std::size_t flying = 0;
   for (std::size_t i = 0; i < phases.size(); ++i) {
     const auto& p = phases[i];
-    json g = p.cgmres ? cgmres_json(*p.cgmres) : json::object();
+    json g = figures_json(p.figures);
     g["name"] = p.name;
     g["from"] = p.from ? json(*p.from) : json(nullptr);  // null: the run ended before this phase
     if (p.to) g["to"] = *p.to;
@@ -167,7 +131,7 @@ json timing_statistics(std::vector<double> us) {
 std::vector<double> update_times(const sim::Controller& controller) {
   std::vector<double> us;
   for (const auto& p : controller.phases()) {
-    if (p.cgmres) us.insert(us.end(), p.cgmres->update_us.begin(), p.cgmres->update_us.end());
+    if (p.update_us) us.insert(us.end(), p.update_us->begin(), p.update_us->end());
   }
   return us;
 }

@@ -12,9 +12,9 @@ void append_number(std::string& out, double v) {
 
 CsvTrace::CsvTrace(const std::filesystem::path& file, int every) : DecimatedTrace(every), file_(file) {}
 
-void CsvTrace::begin(const std::vector<std::string>& columns) {
+void CsvTrace::begin(const sim::TraceSchema& columns) {
   std::string h;
-  for (std::size_t i = 0; i < columns.size(); ++i) h += (i ? "," : "") + columns[i];
+  for (std::size_t i = 0; i < columns.size(); ++i) h += (i ? "," : "") + columns[i].name;
   file_.stream() << h << '\n';
 }
 

@@ -13,7 +13,7 @@ class CsvTrace final : public DecimatedTrace {
  public:
   /// Writes every `every`-th row; the last row passed before commit() is always written.
   CsvTrace(const std::filesystem::path& file, int every = 1);
-  void begin(const std::vector<std::string>& columns) override;
+  void begin(const sim::TraceSchema& columns) override;
   /// Writes the held last row if it was skipped, then renames the file into place.
   void commit();
   long rows_written() const { return rows_kept(); }

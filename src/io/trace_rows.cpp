@@ -21,8 +21,9 @@ void DecimatedTrace::finish() {
   last_kept_ = true;
 }
 
-void TraceBuffer::begin(const std::vector<std::string>& columns) {
-  columns_ = columns;
+void TraceBuffer::begin(const sim::TraceSchema& columns) {
+  schema_ = columns;
+  columns_ = sim::column_names(columns);
   values_.clear();
   values_.reserve(reserve_ * columns.size());
 }

@@ -19,6 +19,7 @@ class EulerModel : public SeparateAdjointProducts<EulerModel, 12> {
   static constexpr std::string_view name = "euler";
   using State = Eigen::Matrix<double, nx, 1>;
   static constexpr int kPosition = 0, kVelocity = 3, kRates = 6, kAttitude = 9;
+  static constexpr bool kUnitQuaternionAttitude = false;  // ZYX angles (B.13)
   /// |cos(pitch)| below this is reported as singular.
   static constexpr double kSingularCosPitch = 1e-6;
   /// W(eta) of (B.14) loses rank at pitch +-90 degrees: a controller on this model names that

@@ -18,6 +18,8 @@ class QuaternionModel : public SeparateAdjointProducts<QuaternionModel, 13> {
   using State = Eigen::Matrix<double, nx, 1>;
   // State layout (Eq. 1): position 0..2, velocity 3..5, body rates 6..8, quaternion 9..12.
   static constexpr int kPosition = 0, kVelocity = 3, kRates = 6, kAttitude = 9;
+  /// The attitude is a unit quaternion (|q| = 1 is an invariant the prediction can lose).
+  static constexpr bool kUnitQuaternionAttitude = true;
 
   /// The plant's state is this model's state.
   static const State& from_plant_state(const PlantState& x) { return x; }

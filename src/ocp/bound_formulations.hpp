@@ -54,6 +54,8 @@ class DummyInputBounds {
   static constexpr BoundFormulation formulation = BoundFormulation::dummy;
   static constexpr std::string_view name = "dummy";
   static constexpr std::string_view stage_layout = "working rotors only: [u, u', mu] per stage";
+  /// The unit of the second stage input u' (the trace's u*_dummy columns), as u [N].
+  static constexpr std::string_view dummy_unit = "N";
 
   DummyInputBounds() = default;
   explicit DummyInputBounds(const BoundSettings&) {}
@@ -106,6 +108,8 @@ class FischerBurmeisterBounds {
   static constexpr std::string_view name = "fischer_burmeister";
   static constexpr std::string_view stage_layout =
       "working rotors only: [u, nu_lo, nu_hi] per stage (Fischer-Burmeister bounds)";
+  /// The unit of nu_lo (the trace's u*_dummy columns): a multiplier of u_min - u <= 0, cost per N.
+  static constexpr std::string_view dummy_unit = "1/N";
 
   explicit FischerBurmeisterBounds(const BoundSettings& s) : FischerBurmeisterBounds(s.fb_smoothing) {}
   /// eps of phi [sqrt(N * cost unit)]. Throws ParameterError ("/fb_smoothing") unless positive

@@ -13,63 +13,11 @@
 #include <vector>
 
 #include "ocp/problem.hpp"
+#include "sim/cgmres_report.hpp"
 #include "sim/controller.hpp"
 #include "solver/cgmres_solver.hpp"
 
 namespace hexmpc::sim {
-
-/// Newton-GMRES corrections over a run (the residual safeguard, or the converged reference's
-/// solves): how often, how many steps, and the residual they left.
-struct CorrectionStats {
-  long samples = 0;            // samples at which corrections ran
-  long steps = 0;              // Newton steps accepted, over the run
-  long gmres_iterations = 0;   // over the run
-  long not_converged = 0;      // samples that ended above the tolerance (the safeguard's: its threshold)
-  int max_steps = 0;           // the most steps at one sample
-  double max_final_norm = 0.0;  // the largest ||F||_2 left after them, and when
-  double max_final_norm_t = 0.0;
-  double first_t = -1.0, last_t = -1.0;  // the first and last sample with corrections [s]
-  void add(double t, const solver::CorrectionResult& c) {
-    ++samples;
-    steps += c.steps;
-    gmres_iterations += c.gmres_iterations;
-    if (!c.converged) ++not_converged;
-    max_steps = std::max(max_steps, c.steps);
-    if (c.final_norm > max_final_norm || !std::isfinite(c.final_norm)) {
-      max_final_norm = c.final_norm;
-      max_final_norm_t = t;
-    }
-    if (first_t < 0.0) first_t = t;
-    last_t = t;
-  }
-};
-
-/// Figures a C/GMRES run reports in its summary.
-struct CgmresReport {
-  std::string model;
-  std::string bounds, stage_layout;  // the bound policy's name and its stage layout of U
-  solver::Preconditioner preconditioner = solver::Preconditioner::none;
-  int decision_dimension = 0;
-  int working_rotors = 0;
-  solver::InitialResult initial;
-  long updates = 0;
-  double max_optimality_error = 0.0;
-  double max_optimality_error_t = 0.0;
-  std::vector<double> update_us;  // one per update, steady clock, reserved up front
-  solver::Method method = solver::Method::continuation;
-  solver::Shooting shooting = solver::Shooting::single;
-  double max_defect_norm = 0.0;    // multiple shooting: the largest defect norm at an update's start
-  double max_defect_norm_t = 0.0;
-  int safeguard_corrections = 0;   // 0: the safeguard is off
-  double safeguard_threshold = 0.0;
-  double solve_tolerance = 0.0;    // the converged reference's
-  CorrectionStats corrections;     // the safeguard's or the converged reference's
-  double step_limit = 0.0;         // 0: off
-  long step_limited = 0;           // updates whose step was scaled down to step_limit
-  double restart_threshold = 0.0;  // 0: off
-  long restarts = 0;               // updates that restarted from (17)
-  double first_restart_t = -1.0, last_restart_t = -1.0;
-};
 
 namespace detail {
 template <class Model, class = void>
@@ -82,43 +30,38 @@ struct singular_at_pitch90<Model, std::void_t<decltype(Model::kSingularAtPitch90
 class CgmresControllerBase : public Controller {
  public:
   const CgmresReport& report() const { return report_; }
-  std::vector<ControllerPhase> phases() const override { return {{name(), &report_, 0.0, std::nullopt}}; }
-  /// With corrections (the safeguard or the converged reference), two more: the Newton steps at
-  /// this sample and ||F||_2 after them (opt_error is before them).
-  std::vector<std::string> extra_columns() const override {
-    std::vector<std::string> c{"u1_dummy", "u2_dummy", "u3_dummy", "u4_dummy", "u5_dummy", "u6_dummy",
-                               "opt_error", "update_us"};
-    if (with_corrections()) c.insert(c.end(), {"newton_steps", "corrected_opt_error"});
-    if (multiple_shooting()) c.emplace_back("shooting_defect");
-    if (diagnostics_) c.insert(c.end(), {"horizon_T", "pred_q_norm_max", "pred_q_norm_min"});
-    return c;
+  std::vector<ControllerPhase> phases() const override {
+    return {{name(), report_figures(report_), &report_.update_us, 0.0, std::nullopt}};
   }
-  void extra_values(double* out) const override {
-    for (int i = 0; i < kRotorCount; ++i) out[i] = last_dummy_[i];
-    out[6] = last_opt_error_;
-    out[7] = last_update_us_;
-    int k = 8;
-    if (with_corrections()) {
-      out[k++] = last_newton_steps_;
-      out[k++] = last_corrected_opt_error_;
+  TraceSchema trace_columns() const override { return columns_; }
+  void trace_values(RowCursor& out) const override {
+    for (int i = 0; i < kRotorCount; ++i) out.put(last_dummy_[i]);
+    out.put(last_opt_error_);
+    out.put(last_update_us_);
+    if (with_corrections_) {
+      out.put(last_newton_steps_);
+      out.put(last_corrected_opt_error_);
     }
-    if (multiple_shooting()) out[k++] = last_defect_norm_;
-    if (diagnostics_) {
-      for (double v : last_diagnostics_) out[k++] = v;
+    if (multiple_shooting_) out.put(last_defect_norm_);
+    if (report_.settings.prediction_diagnostics) {
+      for (double v : last_diagnostics_) out.put(v);
     }
   }
 
  protected:
-  bool with_corrections() const {
-    return report_.method == solver::Method::converged || report_.safeguard_corrections > 0;
+  explicit CgmresControllerBase(const solver::SolverSettings& settings, std::string_view dummy_unit)
+      : columns_(cgmres_trace_columns(settings, dummy_unit)),
+        with_corrections_(solver::corrections_enabled(settings)),
+        multiple_shooting_(settings.shooting == solver::Shooting::multiple) {
+    report_.settings = settings;
   }
-  bool multiple_shooting() const { return report_.shooting == solver::Shooting::multiple; }
   CgmresReport report_;
+  TraceSchema columns_;
+  bool with_corrections_, multiple_shooting_;
   Thrusts last_dummy_ = Thrusts::Zero();
   double last_opt_error_ = 0.0, last_update_us_ = 0.0;
   double last_newton_steps_ = 0.0, last_corrected_opt_error_ = 0.0;
   double last_defect_norm_ = 0.0;  // multiple shooting: ||(F_X, F_Lambda)|| at the update's start
-  bool diagnostics_ = false;
   std::array<double, 3> last_diagnostics_{0.0, 0.0, 0.0};  // T(t), max and min |q_i| (NaN: Euler model)
 };
 
@@ -131,23 +74,15 @@ class CgmresController final : public CgmresControllerBase {
                    const ocp::CostWeights& weights, const ocp::References& references,
                    const solver::SolverSettings& settings, long expected_updates,
                    const Bounds& bounds = Bounds(), const model::ModelSettings& model_settings = {})
-      : problem_(Model(airframe, model_settings), ocp::ThrustBounds(airframe), failure, weights, references, bounds),
+      : CgmresControllerBase(settings, Bounds::dummy_unit),
+        problem_(Model(airframe, model_settings), ocp::ThrustBounds(airframe), failure, weights, references, bounds),
         solver_(problem_, settings) {
     report_.model = std::string(Model::name);
     report_.bounds = std::string(Bounds::name);
     report_.stage_layout = std::string(Bounds::stage_layout);
-    report_.preconditioner = settings.preconditioner;
     report_.decision_dimension = solver_.decision_dimension();
     report_.working_rotors = problem_.working_count();
     report_.update_us.reserve(static_cast<std::size_t>(std::max(0L, expected_updates)));
-    report_.method = settings.method;
-    report_.shooting = settings.shooting;
-    report_.safeguard_corrections = settings.safeguard_corrections;
-    report_.safeguard_threshold = settings.safeguard_threshold;
-    report_.solve_tolerance = settings.solve_tolerance;
-    report_.step_limit = settings.step_limit;
-    report_.restart_threshold = settings.restart_threshold;
-    diagnostics_ = settings.prediction_diagnostics;
   }
 
   std::string name() const override { return "cgmres-" + std::string(Model::name); }
@@ -185,7 +120,7 @@ class CgmresController final : public CgmresControllerBase {
     }
     out.thrusts = solver_.control();  // u(t) = u_0(t), step 2
     last_dummy_ = solver_.dummy_inputs();
-    if (diagnostics_) record_prediction(t, x);
+    if (report_.settings.prediction_diagnostics) record_prediction(t, x);
     const solver::UpdateResult r = solver_.update(t, x);  // U(t + dt), steps 3-4
     last_update_us_ = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
     if (settings.method == solver::Method::continuation) {
@@ -201,7 +136,7 @@ class CgmresController final : public CgmresControllerBase {
     report_.update_us.push_back(last_update_us_);
     ++report_.updates;
     last_opt_error_ = r.optimality_error;
-    if (multiple_shooting()) {
+    if (multiple_shooting_) {
       last_defect_norm_ = r.defect_norm;
       if (r.defect_norm > report_.max_defect_norm || !std::isfinite(r.defect_norm)) {
         report_.max_defect_norm = r.defect_norm;
@@ -288,7 +223,7 @@ class CgmresController final : public CgmresControllerBase {
   void record_prediction(double t, const typename Model::State& x0) {
     last_diagnostics_ = {solver_.horizon_length(t), std::numeric_limits<double>::quiet_NaN(),
                          std::numeric_limits<double>::quiet_NaN()};
-    if constexpr (Model::nx == 13) {
+    if constexpr (Model::kUnitQuaternionAttitude) {
       double hi = 0.0, lo = std::numeric_limits<double>::infinity();
       for_each_predicted_state(t, x0, [&](int, const typename Model::State& x) {
         const double n = x.template segment<4>(Model::kAttitude).norm();

@@ -18,17 +18,18 @@ const char* to_string(RunStatus s) {
   return "unknown";
 }
 
-std::vector<std::string> trace_columns(const Controller& controller, const SensorSettings& sensors, bool disturbance) {
-  std::vector<std::string> c{"t",  "x",  "y",  "z",  "vx", "vy",   "vz",    "wx",  "wy",
-                             "wz", "q0", "q1", "q2", "q3", "roll", "pitch", "yaw"};
-  for (int i = 1; i <= kRotorCount; ++i) c.push_back("u" + std::to_string(i));
-  for (int i = 1; i <= kRotorCount; ++i) c.push_back("u" + std::to_string(i) + "_cmd");
-  for (auto& e : sensor_columns(sensors)) c.push_back(e);
-  if (disturbance) {
-    for (const char* e : {"dist_fx", "dist_fy", "dist_fz", "dist_tx", "dist_ty", "dist_tz"}) c.push_back(e);
-  }
-  for (auto& e : controller.extra_columns()) c.push_back(e);
+TraceSchema trace_schema(const TraceSchema& controller_columns, const SensorSettings& sensors, bool disturbance) {
+  TraceSchema c = clock_columns();
+  append(c, plant_state_columns());
+  append(c, rotor_columns());
+  append(c, sensor_columns(sensors));
+  append(c, disturbance_columns(disturbance));
+  append(c, controller_columns);
   return c;
+}
+
+TraceSchema trace_schema(const Controller& controller, const SensorSettings& sensors, bool disturbance) {
+  return trace_schema(controller.trace_columns(), sensors, disturbance);
 }
 
 std::string first_non_finite(const Thrusts& u) {
@@ -56,9 +57,9 @@ RunRecord run_closed_loop(const PlantSettings& p, Actuators& actuators, Controll
   Sensors sensors(s.sensors, s.dt);
   const bool log_reading = !s.sensors.ideal;
   const bool disturbed = p.disturbance.active();
-  const auto columns = trace_columns(controller, s.sensors, disturbed);
-  std::vector<double> row(columns.size());
-  if (trace) trace->begin(columns);
+  const TraceSchema schema = trace_schema(controller, s.sensors, disturbed);
+  std::vector<double> row(schema.size());
+  if (trace) trace->begin(schema);
 
   CvodePlant plant(p, s.integrator, 0.0, x0);
   Disturbances disturbances(p.disturbance, s.dt);
@@ -75,21 +76,22 @@ RunRecord run_closed_loop(const PlantSettings& p, Actuators& actuators, Controll
     if (disturbed) disturbances.next();
 
     if (trace) {
-      std::size_t j = 0;
-      row[j++] = t;
-      for (int i = 0; i < 13; ++i) row[j++] = x[i];
+      RowCursor out(row.data(), row.size());
+      out.put(t);                                      // clock
+      for (int i = 0; i < 13; ++i) out.put(x[i]);      // plant: the state (1)
       const Vec3 eta = model::quaternion_to_euler(x.segment<4>(9));
-      for (int i = 0; i < 3; ++i) row[j++] = eta[i];
-      for (int i = 0; i < kRotorCount; ++i) row[j++] = thrust[i];
-      for (int i = 0; i < kRotorCount; ++i) row[j++] = cmd.thrusts[i];
+      for (int i = 0; i < 3; ++i) out.put(eta[i]);     // (A.8)-(A.10)
+      for (int i = 0; i < kRotorCount; ++i) out.put(thrust[i]);        // actuators
+      for (int i = 0; i < kRotorCount; ++i) out.put(cmd.thrusts[i]);   // controller
       if (log_reading) {
-        for (int i = 0; i < 13; ++i) row[j++] = reading[i];
+        for (int i = 0; i < 13; ++i) out.put(reading[i]);              // sensors
       }
       if (disturbed) {
-        for (int i = 0; i < 3; ++i) row[j++] = disturbances.force()[i];
-        for (int i = 0; i < 3; ++i) row[j++] = disturbances.torque()[i];
+        for (int i = 0; i < 3; ++i) out.put(disturbances.force()[i]);  // disturbances
+        for (int i = 0; i < 3; ++i) out.put(disturbances.torque()[i]);
       }
-      controller.extra_values(row.data() + j);
+      controller.trace_values(out);
+      out.finish();
       trace->row(row.data(), row.size());
     }
 

@@ -12,6 +12,7 @@
 #include "sim/metrics.hpp"
 #include "sim/plant.hpp"
 #include "sim/sensors.hpp"
+#include "sim/trace_schema.hpp"
 
 namespace hexmpc::sim {
 
@@ -44,7 +45,7 @@ struct RunOutcome {
 class TraceSink {
  public:
   virtual ~TraceSink() = default;
-  virtual void begin(const std::vector<std::string>& columns) = 0;
+  virtual void begin(const TraceSchema& columns) = 0;
   virtual void row(const double* values, std::size_t count) = 0;
 };
 
@@ -60,13 +61,14 @@ struct RunRecord {
   std::vector<WindowMetrics> windows;  // one per ClosedLoopSettings::windows
 };
 
-/// The fixed leading trace columns: t, the 13 states, roll/pitch/yaw (A.8-A.10), the rotors'
-/// thrusts u1..u6 (held over the sample; with a rotor lag, its state at t), commanded thrusts
-/// u1_cmd..u6_cmd; then, with non-ideal sensors, the reading the controller got (x_meas ..
+/// The run's trace columns (sim/trace_schema.hpp): t, the 13 states, roll/pitch/yaw (A.8-A.10),
+/// the rotors' thrusts u1..u6 (held over the sample; with a rotor lag, its state at t), commanded
+/// thrusts u1_cmd..u6_cmd; then, with non-ideal sensors, the reading the controller got (x_meas ..
 /// q3_meas); then, with a disturbance, its force (world frame) and torque (body frame) over the
 /// sample (dist_fx .. dist_tz); then the controller's own columns.
-std::vector<std::string> trace_columns(const Controller& controller, const SensorSettings& sensors = {},
-                                       bool disturbance = false);
+TraceSchema trace_schema(const Controller& controller, const SensorSettings& sensors = {}, bool disturbance = false);
+/// The same from the controller's own columns (as a specification gives them before it is built).
+TraceSchema trace_schema(const TraceSchema& controller_columns, const SensorSettings& sensors, bool disturbance);
 
 /// The trace name of the first non-finite commanded thrust ("u3_cmd"), "" when all are finite.
 /// The loop ends a run as diverged on one.

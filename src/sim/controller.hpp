@@ -4,21 +4,33 @@
 // another.
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "model/quaternion_model.hpp"
+#include "sim/trace_schema.hpp"
 
 namespace hexmpc::sim {
 
-struct CgmresReport;  // sim/cgmres_controller.hpp
+/// One figure of a method's report: its name, a '/'-separated path inside the controller's
+/// summary object ("safeguard/threshold"); its unit ("" for a count, a flag or a pure number);
+/// and its value (null: not defined in this run, e.g. the time of a first restart that never came).
+using ReportValue = std::variant<std::nullptr_t, bool, long, double, std::string>;
+struct ReportEntry {
+  std::string name;
+  std::string unit;
+  ReportValue value;
+};
+using Report = std::vector<ReportEntry>;
 
 /// What a controller reports of itself for the summary: one phase per controller that flew (two
 /// across a controller switch), each over [from, to) of the run.
 struct ControllerPhase {
   std::string name;
-  const CgmresReport* cgmres = nullptr;  // a C/GMRES controller's figures, else null
-  std::optional<double> from;            // none: the run ended before this phase began
-  std::optional<double> to;              // none: it flew to the end of the run
+  Report figures;                                // the method's own figures (none for open loop)
+  const std::vector<double>* update_us = nullptr;  // the time of each timed update [us], if timed
+  std::optional<double> from;                    // none: the run ended before this phase began
+  std::optional<double> to;                      // none: it flew to the end of the run
 };
 
 /// A controller switch in flight (Sec. 5): when it happened and the commands around it.
@@ -44,12 +56,13 @@ class Controller {
   virtual std::string name() const = 0;
   /// The command for the sample starting at t, from the measured (quaternion) state.
   virtual ControlOutput control(double t, const State& measured) = 0;
-  /// Names of the controller's own trace columns (e.g. dummy inputs, opt_error, update_us).
-  virtual std::vector<std::string> extra_columns() const { return {}; }
-  /// Values of those columns for the last control() call, written to out[0..extra_columns().size()).
-  virtual void extra_values(double* /*out*/) const {}
+  /// The controller's own trace columns (its per-sample report: e.g. dummy inputs, opt_error,
+  /// update_us), fixed for the run.
+  virtual TraceSchema trace_columns() const { return {}; }
+  /// Their values for the last control() call, in that order.
+  virtual void trace_values(RowCursor& /*out*/) const {}
   /// Its phases (the summary's controller figures): by default one, with no figures of its own.
-  virtual std::vector<ControllerPhase> phases() const { return {{name(), nullptr, 0.0, std::nullopt}}; }
+  virtual std::vector<ControllerPhase> phases() const { return {{name(), {}, nullptr, 0.0, std::nullopt}}; }
   /// A switch's event, for a controller that switches; none for the others.
   virtual std::optional<SwitchEvent> switch_event() const { return std::nullopt; }
 };

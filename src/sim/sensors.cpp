@@ -62,15 +62,6 @@ Sensors::Sensors(const SensorSettings& settings, double dt) : settings_(settings
   history_.resize(settings.ideal ? 1 : capacity);
 }
 
-std::vector<std::string> sensor_columns(const SensorSettings& settings) {
-  if (settings.ideal) return {};
-  std::vector<std::string> c;
-  for (const char* n : {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "q0", "q1", "q2", "q3"}) {
-    c.push_back(std::string(n) + "_meas");
-  }
-  return c;
-}
-
 long Sensors::latest_index(const SensorChannel& c, double t) const {
   const double s = t - settings_.delay;
   const double per_second = c.rate > 0.0 ? c.rate : 1.0 / dt_;

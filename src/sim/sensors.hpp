@@ -62,9 +62,6 @@ class NormalNoise {
   bool has_spare_ = false;
 };
 
-/// Trace columns of the reading: x_meas ... q3_meas (none when ideal).
-std::vector<std::string> sensor_columns(const SensorSettings& settings);
-
 class Sensors {
  public:
   using State = model::QuaternionModel::State;

@@ -17,9 +17,8 @@ namespace hexmpc::sim {
 class SwitchingController final : public Controller {
  public:
   SwitchingController(std::unique_ptr<Controller> first, std::unique_ptr<Controller> second, double switch_time)
-      : first_(std::move(first)), second_(std::move(second)), switch_time_(switch_time),
-        columns_(first_->extra_columns().size()) {
-    if (first_->extra_columns() != second_->extra_columns()) {
+      : first_(std::move(first)), second_(std::move(second)), switch_time_(switch_time) {
+    if (column_names(first_->trace_columns()) != column_names(second_->trace_columns())) {
       throw std::invalid_argument("controllers of a switch must log the same trace columns");
     }
   }
@@ -41,14 +40,16 @@ class SwitchingController final : public Controller {
     return out;
   }
 
-  std::vector<std::string> extra_columns() const override {
-    auto c = first_->extra_columns();
-    c.push_back("controller");
+  /// The column a switch adds after the controllers' own: 0 while the first flies, 1 after.
+  static TraceColumn switch_column() { return {"controller", "", "controller"}; }
+  TraceSchema trace_columns() const override {
+    TraceSchema c = first_->trace_columns();
+    c.push_back(switch_column());
     return c;
   }
-  void extra_values(double* out) const override {
-    active().extra_values(out);
-    out[columns_] = switched_ ? 1.0 : 0.0;
+  void trace_values(RowCursor& out) const override {
+    active().trace_values(out);
+    out.put(switched_ ? 1.0 : 0.0);
   }
 
   /// The first controller's phases up to the switch, then the second's from it (none when the
@@ -81,7 +82,6 @@ class SwitchingController final : public Controller {
 
   std::unique_ptr<Controller> first_, second_;
   double switch_time_;
-  std::size_t columns_;  // of each controller's own columns
   bool switched_ = false;
   double switched_at_ = 0.0;
   Thrusts last_command_ = Thrusts::Zero(), command_before_switch_ = Thrusts::Zero(), command_at_switch_ = Thrusts::Zero();

@@ -86,4 +86,10 @@ struct SolverSettings {
 /// >= 0.
 void validate(const SolverSettings& settings, int decision_dimension);
 
+/// Whether the method runs Newton-GMRES corrections (CgmresSolver::correct): the converged
+/// reference at every sample, or the residual safeguard when it fires.
+inline bool corrections_enabled(const SolverSettings& s) {
+  return s.method == Method::converged || s.safeguard_corrections > 0;
+}
+
 }  // namespace hexmpc::solver

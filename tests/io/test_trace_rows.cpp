@@ -15,7 +15,7 @@ namespace {
 
 std::vector<double> kept_times(int every, int rows) {
   TraceBuffer b(every);
-  b.begin({"t", "v"});
+  b.begin({{"t", "s", "clock"}, {"v", "", "plant"}});
   for (int k = 0; k < rows; ++k) {
     const double row[2] = {static_cast<double>(k), 10.0 * k};
     b.row(row, 2);

@@ -34,8 +34,8 @@ struct Constant final : Controller {
     calls.push_back(t);
     return {u, ControllerStatus::ok, {}};
   }
-  std::vector<std::string> extra_columns() const override { return {"tag"}; }
-  void extra_values(double* out) const override { out[0] = tag; }
+  TraceSchema trace_columns() const override { return {{"tag", "", "controller"}}; }
+  void trace_values(RowCursor& out) const override { out.put(tag); }
 };
 
 using test::MemoryTrace;

@@ -9,6 +9,7 @@
 #include "model/attitude.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/sensors.hpp"
+#include "sim/trace_schema.hpp"
 #include "support/memory_trace.hpp"
 
 namespace hexmpc::sim {
@@ -47,7 +48,7 @@ TEST(Sensors, IdealSensorsPassTheTrueStateThrough) {
     const State x = truth(k * kDt);
     EXPECT_EQ(s.measure(k * kDt, x), x);
   }
-  EXPECT_TRUE(sensor_columns(SensorSettings{}).empty());
+  EXPECT_TRUE(sensor_columns(SensorSettings{}).empty());  // sim/trace_schema.hpp
 }
 
 TEST(Sensors, PositionIsSampledAt20HzAndHeldVelocityIsTheDifference) {

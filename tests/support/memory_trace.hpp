@@ -10,7 +10,7 @@ namespace hexmpc::test {
 struct MemoryTrace final : sim::TraceSink {
   std::vector<std::string> columns;
   std::vector<std::vector<double>> rows;
-  void begin(const std::vector<std::string>& c) override { columns = c; }
+  void begin(const sim::TraceSchema& c) override { columns = sim::column_names(c); }
   void row(const double* v, std::size_t n) override { rows.emplace_back(v, v + n); }
 };
 

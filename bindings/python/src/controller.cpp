@@ -56,17 +56,17 @@ class Controller {
  public:
   Controller(const py::object& scenario, const py::object& set, bool allow_large) : s_(load_scenario(scenario, set)) {
     io::require_within_limits(s_, false, allow_large);
-    const auto eq = io::failure_equilibrium(s_);
-    for (const auto& w : io::feasibility_warnings(s_, eq)) warn(s_.source + ": " + w);
-    yaw_ = io::resolve_yaw_rate(s_, eq);
-    controller_ = io::make_controller(s_, yaw_);
-    columns_ = controller_->extra_columns();
+    const io::RunPlan plan = io::resolve_run(s_);  // as `hexmpc run` resolves it
+    for (const auto& w : plan.warnings) warn(s_.source + ": " + w);
+    plan_ = plan.controller;
+    controller_ = io::build_controller(plan_);
+    columns_ = sim::column_names(controller_->trace_columns());
   }
 
   /// A fresh controller: the start-up solve of (17) at t0 from x0 (step 1) and its command.
   Thrusts reset(double t0, const State& x0) {
     const auto lock = claim(busy_, "Controller.reset");
-    controller_ = io::make_controller(s_, yaw_);
+    controller_ = io::build_controller(plan_);
     started_ = false;
     return step(t0, x0);
   }
@@ -112,7 +112,9 @@ class Controller {
     {
       py::gil_scoped_release release;
       out = controller_->control(t, x);
-      controller_->extra_values(extra.data());
+      sim::RowCursor cursor(extra.data(), extra.size());
+      controller_->trace_values(cursor);
+      cursor.finish();
     }
     out_ = std::move(out);
     extra_ = std::move(extra);
@@ -133,7 +135,7 @@ class Controller {
   }
 
   io::Scenario s_;
-  io::ResolvedYawRate yaw_;
+  io::ControllerPlan plan_;
   std::unique_ptr<sim::Controller> controller_;
   std::vector<std::string> columns_;
   std::mutex busy_;
@@ -150,19 +152,18 @@ class Controller {
 class Plant {
  public:
   Plant(const py::object& scenario, const py::object& set, const std::optional<State>& x0)
-      : s_(load_scenario(scenario, set)) {
-    samples_ = sim::sample_count(s_.simulation);
+      : s_(load_scenario(scenario, set)), vehicle_(io::resolve_vehicle(s_)) {
+    samples_ = sim::sample_count(vehicle_.loop);
     reset(x0);
   }
 
   State reset(const std::optional<State>& x0) {
     const auto lock = claim(busy_, "Plant.reset");
-    const State x = x0 ? *x0 : s_.initial_state.x;
-    actuators_.emplace(s_.failure.rotors, s_.plant.airframe.u_min, s_.plant.airframe.u_max, s_.failure.stopped_thrust,
-                       s_.recovery.t_settle, s_.failure.time);
-    plant_ = std::make_unique<sim::CvodePlant>(s_.plant, s_.simulation.integrator, 0.0, x);
-    disturbances_.emplace(s_.plant.disturbance, s_.simulation.dt);
-    sensors_.emplace(s_.simulation.sensors, s_.simulation.dt);
+    const State x = x0 ? *x0 : vehicle_.x0;
+    actuators_.emplace(io::build_actuators(vehicle_.actuators));
+    plant_ = std::make_unique<sim::CvodePlant>(vehicle_.plant, vehicle_.loop.integrator, 0.0, x);
+    disturbances_.emplace(vehicle_.plant.disturbance, vehicle_.loop.dt);
+    sensors_.emplace(vehicle_.loop.sensors, vehicle_.loop.dt);
     k_ = 0;
     measured_ = false;
     applied_ = Thrusts::Zero();
@@ -171,7 +172,7 @@ class Plant {
   }
 
   /// The sample time t_k = k dt (the last one: the duration).
-  double time(long k) const { return sim::sample_time(k, samples_, s_.simulation); }
+  double time(long k) const { return sim::sample_time(k, samples_, vehicle_.loop); }
   double t() const { return time(k_); }
   long k() const { return k_; }
   bool done() const { return k_ >= samples_; }
@@ -187,7 +188,7 @@ class Plant {
   /// The sensors' reading at this sample (the true state with ideal sensors). Once per sample.
   State measure() {
     const auto lock = claim(busy_, "Plant.measure");
-    if (measured_ && !s_.simulation.sensors.ideal) {
+    if (measured_ && !vehicle_.loop.sensors.ideal) {
       throw py::value_error("Plant.measure: already measured at this sample (the sensors draw their noise once per sample)");
     }
     measured_ = true;
@@ -202,12 +203,12 @@ class Plant {
     if (const std::string bad = sim::first_non_finite(command); !bad.empty()) {
       throw py::value_error("Plant.step: a non-finite command (" + bad + ")");
     }
-    if (!measured_ && !s_.simulation.sensors.ideal) {
+    if (!measured_ && !vehicle_.loop.sensors.ideal) {
       throw py::value_error("Plant.step: call Plant.measure() first at every sample (the sensors keep a history)");
     }
     if (!measured_) sensors_->measure(t(), state_);  // ideal: the history all the same
     applied_ = actuators_->apply(t(), command);
-    if (s_.plant.disturbance.active()) disturbances_->next();
+    if (vehicle_.plant.disturbance.active()) disturbances_->next();
     try {
       py::gil_scoped_release release;
       plant_->advance(time(k_ + 1), applied_, disturbances_->force(), disturbances_->torque());
@@ -231,6 +232,7 @@ class Plant {
   }
 
   io::Scenario s_;
+  io::VehiclePlan vehicle_;
   long samples_ = 0, k_ = 0;
   std::mutex busy_;
   std::optional<sim::Actuators> actuators_;

@@ -34,6 +34,15 @@ py::list column_names(const RunResult& r) {
   return names;
 }
 
+/// {column: unit} and {column: source} of the trace schema (sim/trace_schema.hpp).
+py::dict column_table(const RunResult& r, std::string sim::TraceColumn::*field) {
+  py::dict out;
+  if (r.trace) {
+    for (const auto& c : r.trace->schema()) out[py::str(c.name)] = c.*field;
+  }
+  return out;
+}
+
 void require_trace(const RunResult& r) {
   if (!r.trace) throw py::value_error("this run kept no trace (hexmpc.run(..., trace=False), or /output/trace is false)");
 }
@@ -147,6 +156,12 @@ void bind_run(py::module_& m) {
       .def_readonly("warnings", &RunResult::warnings, "The scenario's feasibility warnings")
       .def_readonly("out_dir", &RunResult::out_dir, "Where trace.csv and summary.json were written (None: nowhere)")
       .def_property_readonly("columns", &column_names, "The trace's column names (summary['trace']['columns'])")
+      .def_property_readonly(
+          "units", [](const RunResult& r) { return column_table(r, &sim::TraceColumn::unit); },
+          "Each trace column's unit, as {column: unit} ('' for a pure number; the producers' schema)")
+      .def_property_readonly(
+          "sources", [](const RunResult& r) { return column_table(r, &sim::TraceColumn::source); },
+          "Which producer writes each trace column: clock, plant, actuators, controller, sensors, disturbances")
       .def_property_readonly("trace", &trace_columns,
                              "The trace as {column name: 1-D numpy array}: read-only views of one buffer, no copy")
       .def_property_readonly("trace_array", &trace_array, "The trace as one read-only rows x columns numpy array (no copy)")

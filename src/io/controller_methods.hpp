@@ -1,0 +1,68 @@
+#pragma once
+// The method seam: every real-time method a scenario can name (/controller/type) is one entry of
+// a table that builds it behind sim::Controller, and says, from its specification alone (before
+// anything is allocated), which trace columns it writes and how many bytes it allocates. The
+// run, the nominal controller and the switch of Sec. 5, the resource limits and the Python module
+// ask this table, never a method's type.
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "io/scenario.hpp"
+#include "ocp/cost_weights.hpp"
+#include "sim/controller.hpp"
+#include "sim/trace_schema.hpp"
+
+namespace hexmpc::io {
+
+/// One controller to build: the method and its settings, the vehicle model it is designed for
+/// (the airframe and the stopped rotors), its cost and references (21)-(22), and where in the
+/// scenario its settings are (for errors). A copy: building reads nothing else.
+struct ControllerSpec {
+  ControllerType type = ControllerType::open_loop;
+  std::string source;  // the scenario file
+  std::string path;    // "/controller" or "/nominal_controller"
+  ControllerSection settings;  // dt, open-loop thrusts or schedule, C/GMRES settings (alpha as flown)
+  model::AirframeParameters airframe;
+  model::RotorFailure rotors;  // designed for these stopped
+  ocp::CostWeights weights;
+  ocp::References references;
+  long updates = 0;  // control samples of the run, for records reserved up front
+};
+
+/// A method: its entry in the table.
+struct ControllerMethod {
+  ControllerType type;
+  /// The controller's own trace columns (sim::Controller::trace_columns of what make() builds).
+  sim::TraceSchema (*trace_columns)(const ControllerSpec& spec);
+  /// The heap bytes the controller allocates, including its per-update records.
+  double (*memory_bytes)(const ControllerSpec& spec);
+  /// The settings that size memory_bytes, for a refusal ("N = 50, kmax = 5"; "" when none), and
+  /// what a user lowers to shrink it.
+  std::string (*size_figures)(const ControllerSpec& spec);
+  const char* size_advice;
+  /// Builds it. Throws InputError (at spec.path) when its settings are invalid for the problem.
+  std::unique_ptr<sim::Controller> (*make)(const ControllerSpec& spec);
+};
+
+/// The entry of a method (every ControllerType has one).
+const ControllerMethod& controller_method(ControllerType type);
+
+/// What flies: one controller, or (Sec. 5) a six-rotor nominal controller first and, with a
+/// switch, the controller designed for the failure from `switch_time` on.
+struct ControllerPlan {
+  ControllerSpec primary;                // the controller designed for the failure
+  std::optional<ControllerSpec> nominal;  // flies first (NO: throughout)
+  std::optional<double> switch_time;      // FTO: when `primary` takes over from `nominal`
+};
+
+/// Builds the plan's controller (a sim::SwitchingController across a switch).
+std::unique_ptr<sim::Controller> build_controller(const ControllerPlan& plan);
+
+/// The trace columns of what build_controller(plan) builds, without building it.
+sim::TraceSchema controller_trace_columns(const ControllerPlan& plan);
+
+/// The bytes build_controller(plan) allocates: every controller that exists during the run.
+double controller_memory_bytes(const ControllerPlan& plan);
+
+}  // namespace hexmpc::io

@@ -1,0 +1,58 @@
+#pragma once
+// What a C/GMRES controller reports of a run: its per-sample trace columns and its summary
+// figures, as named values (sim/controller.hpp). Nothing above sim/ knows these types: the
+// summary, the memory estimate and the Python module read the names.
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "sim/controller.hpp"
+#include "solver/solver_settings.hpp"
+#include "solver/solver_status.hpp"
+
+namespace hexmpc::sim {
+
+/// Newton-GMRES corrections over a run (the residual safeguard, or the converged reference's
+/// solves): how often, how many steps, and the residual they left.
+struct CorrectionStats {
+  long samples = 0;             // samples at which corrections ran
+  long steps = 0;               // Newton steps accepted, over the run
+  long gmres_iterations = 0;    // over the run
+  long not_converged = 0;       // samples that ended above the tolerance (the safeguard's: its threshold)
+  int max_steps = 0;            // the most steps at one sample
+  double max_final_norm = 0.0;  // the largest ||F||_2 left after them, and when
+  double max_final_norm_t = 0.0;
+  double first_t = -1.0, last_t = -1.0;  // the first and last sample with corrections [s]
+  void add(double t, const solver::CorrectionResult& c);
+};
+
+/// Figures of a C/GMRES run, gathered by CgmresController.
+struct CgmresReport {
+  solver::SolverSettings settings;   // the method's settings, as flown
+  std::string model;                 // the attitude model's name
+  std::string bounds, stage_layout;  // the bound policy's name and its stage layout of U
+  int decision_dimension = 0;
+  int working_rotors = 0;
+  solver::InitialResult initial;
+  long updates = 0;
+  double max_optimality_error = 0.0;
+  double max_optimality_error_t = 0.0;
+  std::vector<double> update_us;   // one per update, steady clock, reserved up front
+  double max_defect_norm = 0.0;    // multiple shooting: the largest defect norm at an update's start
+  double max_defect_norm_t = 0.0;
+  CorrectionStats corrections;     // the safeguard's or the converged reference's
+  long step_limited = 0;           // updates whose step was scaled down to step_limit
+  long restarts = 0;               // updates that restarted from (17)
+  double first_restart_t = -1.0, last_restart_t = -1.0;
+};
+
+/// The summary figures of a report (the controller object of summary.json).
+Report report_figures(const CgmresReport& report);
+
+/// The trace columns of a C/GMRES controller with these settings: u1_dummy..u6_dummy (in
+/// `dummy_unit`: the bound policy's second stage input), opt_error, update_us; with corrections
+/// newton_steps and corrected_opt_error; with multiple shooting shooting_defect; with
+/// prediction_diagnostics horizon_T, pred_q_norm_max and pred_q_norm_min.
+TraceSchema cgmres_trace_columns(const solver::SolverSettings& settings, std::string_view dummy_unit);
+
+}  // namespace hexmpc::sim
