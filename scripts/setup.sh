@@ -14,6 +14,7 @@ packages=(
   libbenchmark-dev     # Google Benchmark
   parallel             # GNU parallel: the sharded-sweep test (tests/batch) and docs/sweeps.md
   clang-14             # clang and libFuzzer's runtime: the fuzz target (scripts/ci-sanitize.sh, fuzz/)
+  clang-format-14      # the format check of the files a change touches (scripts/check-format.sh)
   libclang-rt-14-dev
   python3-matplotlib   # figures: scripts/plot_*.py and scripts/reproduce_paper.sh
   python3-numpy
