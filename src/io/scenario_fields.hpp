@@ -1,153 +1,390 @@
 #pragma once
 // The field lists of the scenario's flat sections (io/field_list.hpp): the reader and the
-// resolved writer of io/scenario.cpp both go through them. Sections with structure of their own
-// (/failure, /initial_state, /cost, /sensors' velocity, the airframe's inertia, the closed sets
-// named by NameTables) are read and written by hand beside them.
+// resolved writer (io/scenario_read_*.cpp, io/scenario_write.cpp) both go through them, and
+// configs/README.md's settings table is generated from them (io/scenario_schema.cpp). Each setting
+// is documented here, once. Sections with structure of their own (/failure's rotors,
+// /initial_state, /cost's yaw-rate reference, the airframe's inertia, the open-loop thrusts) are
+// read and written by hand beside them and documented in io/scenario_schema.cpp.
 #include "io/field_list.hpp"
 #include "io/scenario.hpp"
 
 namespace hexmpc::io::fields {
 
 using model::AirframeParameters;
+using solver::SolverSettings;
 
-/// /airframe (Table 4); the combination is checked by model::Airframe.
-inline const FieldList<AirframeParameters, 7> kAirframe{{
-    field<&AirframeParameters::mass>("mass", Range::any, 0, 0, "m [kg]"),
-    field<&AirframeParameters::gravity>("gravity", Range::any, 0, 0, "g [m/s^2]"),
-    field<&AirframeParameters::arm_length>("arm_length", Range::any, 0, 0, "l [m]"),
-    field<&AirframeParameters::rotor_coefficient>("rotor_coefficient", Range::any, 0, 0, "k [m], reaction torque per thrust (Eq. 3)"),
-    field<&AirframeParameters::drag_coefficient>("drag_coefficient", Range::any, 0, 0, "gamma [N m s/rad]"),
-    field<&AirframeParameters::u_min>("u_min", Range::any, 0, 0, "thrust lower bound [N] (18)"),
-    field<&AirframeParameters::u_max>("u_max", Range::any, 0, 0, "thrust upper bound [N] (18)"),
-}};
+/// /airframe and /plant (Table 4); the combination is checked by model::Airframe.
+inline const std::array kAirframe{
+    field<&AirframeParameters::mass>("mass", Range::any, 0, 0, "m [kg]").accepts("number > 0"),
+    field<&AirframeParameters::gravity>("gravity", Range::any, 0, 0, "g [m/s^2]").accepts("number > 0"),
+    field<&AirframeParameters::arm_length>("arm_length", Range::any, 0, 0, "l [m]").accepts("number > 0"),
+    field<&AirframeParameters::rotor_coefficient>("rotor_coefficient", Range::any, 0, 0,
+                                                  "k [m], reaction torque per thrust (Eq. 3)")
+        .accepts("number > 0"),
+    field<&AirframeParameters::drag_coefficient>("drag_coefficient", Range::any, 0, 0,
+                                                 "gamma [N m s/rad], D = diag(0, 0, gamma)")
+        .accepts("number >= 0"),
+    field<&AirframeParameters::u_min>("u_min", Range::any, 0, 0, "thrust lower bound [N] (18)")
+        .accepts("number >= 0"),
+    field<&AirframeParameters::u_max>("u_max", Range::any, 0, 0,
+                                      "thrust upper bound [N]; the paper uses 12 for cases 4-7 (Sec. 4.1)")
+        .accepts("number > u_min"),
+};
 
-/// /controller with type cgmres: the solver's settings (Table 5), beside model, bounds,
-/// fb_smoothing and preconditioner.
-inline const FieldList<solver::SolverSettings, 17> kSolver{{
-    field<&solver::SolverSettings::N>("N", Range::integer, 1, 100000, "grid points on the horizon"),
-    field<&solver::SolverSettings::Tf>("T_f", Range::positive, 0, 0, "final horizon length of (16) [s]"),
-    field<&solver::SolverSettings::alpha>("alpha", Range::positive, 0, 0, "horizon growth rate of (16) [1/s]"),
-    field<&solver::SolverSettings::zeta>("zeta", Range::positive, 0, 0, "stabilisation of the continuation (14) [1/s]"),
-    field<&solver::SolverSettings::kmax>("kmax", Range::integer, 1, 1000000, "GMRES iterations per update"),
-    field<&solver::SolverSettings::fd_step>("fd_step", Range::positive, 0, 0, "forward-difference step of the products"),
-    field<&solver::SolverSettings::newton_tolerance>("newton_tolerance", Range::positive, 0, 0, "||(17)|| of the start-up"),
-    field<&solver::SolverSettings::newton_max_iterations>("newton_max_iterations", Range::integer, 1, 100000, "start-up iterations"),
-    field<&solver::SolverSettings::residual_limit>("residual_limit", Range::positive, 0, 0, "||F|| above this ends the run as diverged"),
-    field<&solver::SolverSettings::correction_kmax>("correction_kmax", Range::integer, 1, 1000000, "GMRES iterations per Newton-GMRES correction"),
-    field<&solver::SolverSettings::solve_tolerance>("solve_tolerance", Range::positive, 0, 0, "method converged: ||F|| reached per sample"),
-    field<&solver::SolverSettings::solve_max_iterations>("solve_max_iterations", Range::integer, 1, 100000, "method converged: Newton steps per sample"),
-    field<&solver::SolverSettings::safeguard_threshold>("safeguard_threshold", Range::positive, 0, 0, "||F|| above which the safeguard corrects"),
-    field<&solver::SolverSettings::safeguard_corrections>("safeguard_corrections", Range::integer, 0, 100000, "Newton-GMRES corrections per update when it fires (0: off)"),
-    field<&solver::SolverSettings::step_limit>("step_limit", Range::non_negative, 0, 0, "largest |dt U_dot| entry per update (0: off)"),
-    field<&solver::SolverSettings::restart_threshold>("restart_threshold", Range::non_negative, 0, 0, "||F|| above which U restarts from (17) (0: off)"),
-    field<&solver::SolverSettings::prediction_diagnostics>("prediction_diagnostics", Range::any, 0, 0, "trace T(t) and the predicted |q| range"),
-}};
+/// /controller: the controller and its sample period; the rest depends on the type.
+inline const std::array kController{
+    field<&ControllerSection::type, &kControllerTypeNames>("type", "the controller"),
+    field<&ControllerSection::dt>("dt", Range::positive, 0, 0, "control sample period [s] (Table 5)"),
+};
+
+/// /controller with type cgmres: the attitude model and the bound formulation (sim/registry.hpp).
+inline const std::array kCgmres{
+    field<&CgmresSection::model, &sim::AttitudeModels::names>(
+        "model",
+        "C/GMRES: the controller's attitude model. `euler`: ZYX angles (B.13-B.14), angle errors weighted by "
+        "s11/4, s12/4, s13/4 (q_e ~ [1, e/2] near level, so both costs agree to second order; s10 has no "
+        "counterpart). The plant is always the quaternion model"),
+    field<&CgmresSection::bounds, &sim::BoundPolicies::names>(
+        "bounds",
+        "C/GMRES: how the thrust bounds (18) enter. `dummy`: the paper's (19) with dummy inputs and the "
+        "penalty -r' u' (stage [u, u', mu]). `fischer_burmeister`: multipliers nu_lo, nu_hi with the "
+        "smoothed "
+        "complementarity phi(nu, slack) = nu + slack - sqrt(nu^2 + slack^2 + 2 eps^2) = 0 (stage [u, nu_lo, "
+        "nu_hi], same dim U; r' is unused; the trace's u_dummy columns then hold nu_lo). Its zero set is "
+        "nu > 0, slack > 0, nu slack = eps^2 only: no mirror branch with u' < 0"),
+};
+
+/// /controller with type cgmres: the solver's settings (Table 5), beside kCgmres, kBoundSettings
+/// and kModelSettings.
+inline const std::array kSolver{
+    field<&SolverSettings::N>("N", Range::integer, 1, 100000, "grid points on the horizon (Table 5)"),
+    field<&SolverSettings::Tf>("T_f", Range::positive, 0, 0, "final horizon length T_f of (16) [s]"),
+    field<&SolverSettings::alpha>("alpha", Range::positive, 0, 0, "horizon growth rate alpha of (16) [1/s]"),
+    field<&SolverSettings::zeta>("zeta", Range::positive, 0, 0,
+                                 "stabilisation zeta of the continuation (14) [1/s]"),
+    field<&SolverSettings::kmax>("kmax", Range::integer, 1, 1000000, "GMRES iterations per update (Table 5)")
+        .accepts("integer 1..dim U"),
+    field<&SolverSettings::fd_step>(
+        "fd_step", Range::positive, 0, 0,
+        "forward-difference step h of the continuation products (not given by the paper)"),
+    field<&SolverSettings::newton_tolerance>(
+        "newton_tolerance", Range::positive, 0, 0,
+        "||residual of (17)||_2 at which the start-up Newton solve stops"),
+    field<&SolverSettings::newton_max_iterations>("newton_max_iterations", Range::integer, 1, 100000,
+                                                  "iterations of the start-up Newton solve of (17) at most"),
+    field<&SolverSettings::residual_limit>(
+        "residual_limit", Range::positive, 0, 0,
+        "an update whose ||F(U(t), x(t), t)||_2 exceeds this ends the run as `diverged`. A run that tracks "
+        "the "
+        "optimum keeps ||F|| far below 1; 1e3 marks a run that has certainly left it"),
+    field<&SolverSettings::correction_kmax>("correction_kmax", Range::integer, 1, 1000000,
+                                            "GMRES iterations of one Newton-GMRES correction (the converged "
+                                            "reference and the safeguard): (dF/dU) dU "
+                                            "= -F with forward-difference products about U and the same "
+                                            "preconditioner, then the step halved until "
+                                            "||F|| falls (Armijo, at most 10 halvings)")
+        .accepts("integer 1..dim U"),
+    field<&SolverSettings::solve_tolerance>("solve_tolerance", Range::positive, 0, 0,
+                                            "`converged`: ||F||_2 to reach at every sample"),
+    field<&SolverSettings::solve_max_iterations>("solve_max_iterations", Range::integer, 1, 100000,
+                                                 "`converged`: Newton steps per sample at most"),
+    field<&SolverSettings::safeguard_threshold>("safeguard_threshold", Range::positive, 0, 0,
+                                                "||F|| above which the safeguard corrects"),
+    field<&SolverSettings::safeguard_corrections>(
+        "safeguard_corrections", Range::integer, 0, 100000,
+        "the residual safeguard (0: off, the paper's method): when ||F(U(t), x(t), t)|| exceeds "
+        "`safeguard_threshold` at the start of an update, up to this many Newton-GMRES corrections of U(t) "
+        "before the continuation step, within the update (so timed). The command of the sample is not "
+        "changed "
+        "(it was computed the sample before). The summary's `/controller/safeguard` says how often it fired "
+        "and "
+        "the largest residual it left; the trace gains `newton_steps` and `corrected_opt_error`"),
+    field<&SolverSettings::step_limit>("step_limit", Range::non_negative, 0, 0,
+                                       "a trust region on the continuation step (0: off, the paper's "
+                                       "method): when an entry of dt U_dot exceeds "
+                                       "this, the whole step is scaled down to it. Where dF/dU is nearly "
+                                       "singular (a fold of the solution path, "
+                                       "e.g. when the optimal roll direction flips) U_dot blows up and one "
+                                       "step leaves the solution for good; "
+                                       "the limit bounds that step. The summary's "
+                                       "`/controller/step_limit/limited_updates` counts the updates "
+                                       "it scaled"),
+    field<&SolverSettings::restart_threshold>(
+        "restart_threshold", Range::non_negative, 0, 0,
+        "a restart of the method (0: off, the paper's method): when ||F(U(t), x(t), t)|| at the start of an "
+        "update exceeds this, U is solved afresh by the start-up Newton solve of (17) at x(t) and the "
+        "horizon "
+        "(16) grows again from T = 0 at t (t0 = t), before the continuation step. The zero-horizon problem "
+        "is "
+        "solved in a few Newton steps, so the residual tracked stays bounded (below the threshold, apart "
+        "from "
+        "the one update that restarts) where the continuation has lost the solution; the vehicle then flies "
+        "on "
+        "a short horizon for a while. The residual limit judges the restarted U. The summary's "
+        "`/controller/restart` counts the restarts and gives the first and last; `max_opt_error` still shows "
+        "the residual reached before a restart"),
+    field<&SolverSettings::prediction_diagnostics>(
+        "prediction_diagnostics", Range::any, 0, 0,
+        "diagnostics only, not part of the method: the trace gains `horizon_T` (T(t) of (16)) and, for the "
+        "quaternion model, `pred_q_norm_max` / `pred_q_norm_min`, the range of |q_i| along the prediction "
+        "(12a) of the applied U (an extra forward sweep per sample, outside the timed update)"),
+    field<&SolverSettings::method, &solver::kMethodNames>(
+        "method",
+        "C/GMRES: `continuation` is Algorithm 1 (real time: one update of (15) per sample). `converged` is "
+        "the "
+        "converged reference of issue 15, not real time: at every sample it solves F(U, x(t), t) = 0 by "
+        "damped "
+        "Newton-GMRES to `solve_tolerance` (at most `solve_max_iterations` steps), applies u_0 of that U at "
+        "once (no one-sample delay), then takes the continuation update as the next sample's predictor. It "
+        "shows what the OCP itself (horizon, weights, bounds) recovers. The trace gains `newton_steps` and "
+        "`corrected_opt_error`, the summary `/controller/solve` (samples, steps, `not_converged`, the "
+        "largest "
+        "residual left)"),
+    field<&SolverSettings::shooting, &solver::kShootingNames>(
+        "shooting",
+        "C/GMRES: `single` is the paper's: the predicted states and costates follow from U by the sweeps "
+        "(12a)-(12c). `multiple` is multiple-shooting C/GMRES (Shimizu, Ohtsuka and Diehl, 2009): x_1..x_N "
+        "and "
+        "lambda_1..lambda_N are unknowns beside U and (12a)-(12c) residuals (defects) that the continuation "
+        "drives to 0 with the rest of F (dF/dt = -zeta F for every block). The state and costate blocks are "
+        "condensed stage by stage, so GMRES still runs on U_dot alone (dim U unchanged); an update costs one "
+        "more sweep and one residual evaluation (median 1.20-1.25x single shooting in `hexmpc bench` of the "
+        "seven recommended configs, results/envelope/timing/bench_multiple_shooting.csv). ||F|| "
+        "(`opt_error`, the thresholds, `residual_limit`) then includes the defects; the trace gains "
+        "`shooting_defect` and the summary `/controller/max_defect`. The safeguard and the converged "
+        "reference "
+        "correct U, X and Lambda together. `prediction_diagnostics` and the Euler model's singularity "
+        "message "
+        "still simulate U from x(t)"),
+    field<&SolverSettings::preconditioner, &solver::kPreconditionerNames>(
+        "preconditioner",
+        "C/GMRES: right preconditioner of GMRES. `stage_block`: M = blockdiag of the exact per-stage "
+        "Jacobians "
+        "dF_i/dU_i (x_i, lambda_{i+1} frozen), which are nw independent 3x3 rotor blocks, inverted in closed "
+        "form once per update; same continuation equation (15), better-conditioned Krylov solve"),
+};
 
 /// /controller with type cgmres: the bound policies' settings (ocp::BoundSettings), beside bounds.
-inline const FieldList<ocp::BoundSettings, 1> kBoundSettings{{
-    field<&ocp::BoundSettings::fb_smoothing>("fb_smoothing", Range::positive, 0, 0,
-                                             "eps of the smoothed Fischer-Burmeister function"),
-}};
+inline const std::array kBoundSettings{
+    field<&ocp::BoundSettings::fb_smoothing>(
+        "fb_smoothing", Range::positive, 0, 0,
+        "eps of the smoothed Fischer-Burmeister function (`fischer_burmeister`)"),
+};
 
 /// /controller with type cgmres: the prediction model's settings (model::ModelSettings).
-inline const FieldList<model::ModelSettings, 1> kModelSettings{{
-    field<&model::ModelSettings::quaternion_stabilisation>("quaternion_stabilisation", Range::non_negative, 0, 0,
-                                                           "kappa of kappa (1 - |q|^2) q in (7) [1/s]"),
-}};
+inline const std::array kModelSettings{
+    field<&model::ModelSettings::quaternion_stabilisation>(
+        "quaternion_stabilisation", Range::non_negative, 0, 0,
+        "kappa [1/s] of a norm-restoring term kappa (1 - |q|^2) q added to q_dot (7) in the controller's "
+        "quaternion model (0: off; the Euler model ignores it: its angles have no norm; the plant is "
+        "unchanged). "
+        "On |q| = 1 it vanishes, so the continuous model is the paper's; it damps the growth of the "
+        "predicted "
+        "|q| that forward Euler (12a) causes at yaw rate w, a factor sqrt(1 + (w dtau / 2)^2) per step "
+        "(1.006 "
+        "at 11 rad/s, 1.15 at 57 rad/s with dtau = 20 ms, compounding over N = 50 steps). Stable for "
+        "kappa dtau < 1, i.e. kappa < N / T_f"),
+};
 
-/// /simulation/integrator (CVODE), beside method.
-inline const FieldList<sim::IntegratorSettings, 3> kIntegrator{{
+/// /failure, beside case and stopped_rotors.
+inline const std::array kFailure{
+    field<&FailureSection::stopped_thrust, &sim::kStoppedThrustNames>(
+        "stopped_thrust",
+        "what a stopped rotor gives: 0 (simulations) or u_min (the hardware experiment, Sec. 5.1)"),
+    field<&FailureSection::time>(
+        "time", Range::non_negative, 0, 0,
+        "the rotors stop at this time [s] (in flight, Sec. 5); they work before it. It acts "
+        "from the first control sample at or after it (thrusts are held over a sample)")
+        .accepts("number >= 0, < duration"),
+};
+
+/// /simulation, beside integrator, recovery and failure_response.
+inline const std::array kSimulation{
+    field<&sim::ClosedLoopSettings::duration>("duration", Range::positive, 0, 0, "[s]"),
+};
+
+/// /simulation/integrator (CVODE).
+inline const std::array kIntegrator{
+    field<&sim::IntegratorSettings::method, &sim::kIntegratorMethodNames>(
+        "method",
+        "CVODE's method (Adams-Moulton with fixed-point iteration, or BDF with a dense Newton solve)"),
     field<&sim::IntegratorSettings::rtol>("rtol", Range::positive, 0, 0, "relative tolerance"),
     field<&sim::IntegratorSettings::atol>("atol", Range::positive, 0, 0, "absolute tolerance"),
-    field<&sim::IntegratorSettings::max_steps>("max_steps", Range::integer, 1, 1000000000L, "steps per sample interval"),
-}};
+    field<&sim::IntegratorSettings::max_steps>("max_steps", Range::integer, 1, 1000000000L,
+                                               "CVODE steps allowed within one sample interval"),
+};
 
-/// /simulation/recovery (issue 4's criteria; window defaults to min(2 s, duration)).
-inline const FieldList<RecoveryCriteria, 7> kRecovery{{
-    field<&RecoveryCriteria::window>("window", Range::positive, 0, 0, "judged over the last window [s]"),
+/// /simulation/recovery (issue 4's criteria; window defaults to min(2 s, duration), the
+/// thresholds by case: io/scenario_read_control.cpp's default_recovery).
+inline const std::array kRecovery{
+    field<&RecoveryCriteria::window>("window", Range::positive, 0, 0,
+                                     "recovery is judged over the last `window` seconds")
+        .defaults("min(2, duration)"),
     field<&RecoveryCriteria::max_horizontal_error>("max_horizontal_error", Range::positive, 0, 0, "[m]"),
-    field<&RecoveryCriteria::max_vertical_error>("max_vertical_error", Range::positive, 0, 0, "[m]"),
-    field<&RecoveryCriteria::max_tilt_deg>("max_tilt_deg", Range::positive, 0, 0, "body z from vertical [deg]"),
-    field<&RecoveryCriteria::max_mean_drift>("max_mean_drift", Range::positive, 0, 0, "mean speed over the window [m/s]"),
-    field<&RecoveryCriteria::thrust_bound_tolerance>("thrust_bound_tolerance", Range::non_negative, 0, 0, "[N] after t_settle"),
+    field<&RecoveryCriteria::max_vertical_error>("max_vertical_error", Range::positive, 0, 0, "[m]")
+        .defaults("0.3; 1 for cases 3, 5; 3 for cases 4, 6, 7"),
+    field<&RecoveryCriteria::max_tilt_deg>("max_tilt_deg", Range::positive, 0, 0,
+                                           "body z axis from vertical [deg]")
+        .defaults("15; 30 for cases 3-7"),
+    field<&RecoveryCriteria::max_mean_drift>("max_mean_drift", Range::positive, 0, 0,
+                                             "mean speed over the window [m/s]"),
+    field<&RecoveryCriteria::thrust_bound_tolerance>(
+        "thrust_bound_tolerance", Range::non_negative, 0, 0,
+        "commanded thrusts within bounds to this after `t_settle` [N]"),
     field<&RecoveryCriteria::t_settle>("t_settle", Range::non_negative, 0, 0, "[s]"),
-}};
+};
 
 /// /simulation/failure_response (Sec. 5.2).
-inline const FieldList<FailureResponseCriteria, 6> kFailureResponse{{
-    field<&FailureResponseCriteria::loss_window>("loss_window", Range::positive, 0, 0, "[s] after the failure"),
-    field<&FailureResponseCriteria::loss_altitude_drop>("loss_altitude_drop", Range::positive, 0, 0, "[m]"),
-    field<&FailureResponseCriteria::loss_tilt_deg>("loss_tilt_deg", Range::positive, 0, 0, "[deg]"),
-    field<&FailureResponseCriteria::hold_window>("hold_window", Range::positive, 0, 0, "[s] from the switch"),
-    field<&FailureResponseCriteria::hold_max_vertical_error>("hold_max_vertical_error", Range::positive, 0, 0, "[m]"),
-    field<&FailureResponseCriteria::hold_max_horizontal_error>("hold_max_horizontal_error", Range::positive, 0, 0, "[m]"),
-}};
+inline const std::array kFailureResponse{
+    field<&FailureResponseCriteria::loss_window>(
+        "loss_window", Range::positive, 0, 0,
+        "with a failure in flight: the summary's `events.after_failure` covers [failure time, + this] [s]"),
+    field<&FailureResponseCriteria::loss_altitude_drop>(
+        "loss_altitude_drop", Range::positive, 0, 0,
+        "control is lost when the altitude drops by more than this within the loss window [m] ..."),
+    field<&FailureResponseCriteria::loss_tilt_deg>(
+        "loss_tilt_deg", Range::positive, 0, 0,
+        "... or the tilt exceeds this [deg]; the summary says which came "
+        "first and when"),
+    field<&FailureResponseCriteria::hold_window>(
+        "hold_window", Range::positive, 0, 0,
+        "`events.hold` covers [switch time (or failure time), + this] [s], cut at the end of the run"),
+    field<&FailureResponseCriteria::hold_max_vertical_error>(
+        "hold_max_vertical_error", Range::positive, 0, 0,
+        "[m] from the reference; with a failure in flight, `recovered` also needs the hold checks"),
+    field<&FailureResponseCriteria::hold_max_horizontal_error>("hold_max_horizontal_error", Range::positive,
+                                                               0, 0, "[m] from the reference"),
+};
 
 /// /sensors/position, /sensors/attitude, /sensors/body_rates (Sec. 5.1).
-inline const FieldList<sim::SensorChannel, 2> kSensorChannel{{
-    field<&sim::SensorChannel::rate>("rate", Range::non_negative, 0, 0, "samples per second (0: every control sample)"),
-    field<&sim::SensorChannel::noise_std>("noise_std", Range::non_negative, 0, 0, "white noise per component"),
-}};
+inline const std::array kSensorChannel{
+    field<&sim::SensorChannel::rate>("rate", Range::non_negative, 0, 0,
+                                     "samples per second (0: every control sample)"),
+    field<&sim::SensorChannel::noise_std>("noise_std", Range::non_negative, 0, 0,
+                                          "standard deviation of the white noise on each component"),
+};
+
+/// /sensors/attitude and /sensors/body_rates, beside saturation (absent: no limit).
+inline const std::array kSensorBias{
+    field<&sim::SensorChannel::bias>(
+        "bias", Range::any, 0, 0,
+        "a constant bias added to each component (roll, pitch, yaw [rad]; body rates [rad/s])"),
+};
+
+/// /sensors/velocity.
+inline const std::array kSensorVelocity{
+    field<&sim::SensorSettings::velocity, &sim::kVelocitySourceNames>(
+        "source",
+        "`position_difference`: (p_k - p_k-1) / (t_k - t_k-1) of the two latest position samples (the "
+        "paper's); "
+        "the first reading is the true initial velocity"),
+    field<&sim::SensorSettings::velocity_noise_std>(
+        "noise_std", Range::non_negative, 0, 0,
+        "[m/s], `true_state` only (a difference carries the position "
+        "noise)"),
+};
+
+/// /sensors (Sec. 5.1), beside the channels.
+inline const std::array kSensors{
+    field<&sim::SensorSettings::delay>(
+        "delay", Range::non_negative, 0, 0,
+        "every reading is this old when the controller gets it [s]; before the first "
+        "delayed sample the reading is the initial state"),
+    field<&sim::SensorSettings::seed>(
+        "seed", Range::integer, 0, 9007199254740991L,
+        "of the noise (xoshiro256** and Box-Muller, defined in the code: the same seed "
+        "gives the same noise on every platform)"),
+};
 
 /// /cost and /nominal_controller/cost: the weights of (21) and the references, beside
 /// yaw_rate_reference. The defaults depend on the failure case (Tables 1-3); they are filled in
 /// before the list is read. terminal_state_weights defaults to the stage weights: it is read
 /// after them (kTerminalCost).
-inline const FieldList<CostSection, 6> kCost{{
-    field<&CostSection::state_weights>("state_weights", Range::non_negative, 0, 0, "s1..s13 of (21), Table 2"),
-    field<&CostSection::input_weights>("input_weights", Range::non_negative, 0, 0, "r_i of (21), Table 3"),
-    field<&CostSection::dummy_weights>("dummy_weights", Range::non_negative, 0, 0, "r'_i of the dummy penalty, Table 3"),
-    field<&CostSection::state_reference>("state_reference", Range::any, 0, 0, "x_ref of position, velocity, body rates"),
-    field<&CostSection::quaternion_reference>("quaternion_reference", Range::any, 0, 0, "q_ref, a unit quaternion"),
-    field<&CostSection::input_reference>("input_reference", Range::any, 0, 0, "u_ref, Table 1 [N]"),
-}};
-inline const FieldList<CostSection, 1> kTerminalCost{{
+inline const std::array kCost{
+    field<&CostSection::state_weights>(
+        "state_weights", Range::non_negative, 0, 0,
+        "s1..s13 of (21): position, velocity, body rates, quaternion error q_e0..q_e3")
+        .defaults("Table 2"),
+    field<&CostSection::input_weights>("input_weights", Range::non_negative, 0, 0, "r_i of (21)")
+        .defaults("Table 3"),
+    field<&CostSection::dummy_weights>("dummy_weights", Range::non_negative, 0, 0,
+                                       "r'_i of the linear dummy penalty; > 0 for every working rotor with "
+                                       "`bounds: dummy` (see below)")
+        .defaults("Table 3"),
+    field<&CostSection::state_reference>("state_reference", Range::any, 0, 0,
+                                         "x_ref1..9: position, velocity, body rates"),
+    field<&CostSection::quaternion_reference>("quaternion_reference", Range::any, 0, 0, "q_ref of (A.7)")
+        .accepts("4 numbers, unit norm"),
+    field<&CostSection::input_reference>("input_reference", Range::any, 0, 0, "u_ref [N]")
+        .defaults("Table 1"),
+};
+inline const std::array kTerminalCost{
     field<&CostSection::terminal_state_weights>("terminal_state_weights", Range::non_negative, 0, 0,
-                                                "terminal weights of (21); default: the stage weights"),
-}};
-
-/// /sensors (Sec. 5.1), beside the channels and velocity.
-inline const FieldList<sim::SensorSettings, 2> kSensors{{
-    field<&sim::SensorSettings::delay>("delay", Range::non_negative, 0, 0, "measurement delay [s]"),
-    field<&sim::SensorSettings::seed>("seed", Range::integer, 0, 9007199254740991L, "noise seed (at most 2^53 - 1)"),
-}};
+                                                "terminal weights of (21)")
+        .defaults("the stage weights"),
+};
 
 /// /plant, beside its airframe fields (kAirframe, inertia; default: /airframe), the rotor lag
 /// fields and disturbance (sim/plant.hpp).
-inline const FieldList<sim::PlantSettings, 4> kPlant{{
-    field<&sim::PlantSettings::mass_scale>("mass_scale", Range::positive, 0, 0, "true mass = mass_scale * mass"),
-    field<&sim::PlantSettings::inertia_scale>("inertia_scale", Range::positive, 0, 0, "true inertia = inertia_scale * inertia"),
-    field<&sim::PlantSettings::efficiency>("efficiency", Range::any, 0, 0, "thrust per commanded thrust of rotors 1..6, in (0, 1]"),
-    field<&sim::PlantSettings::quaternion_projection>("quaternion_projection", Range::any, 0, 0,
-                                                      "renormalise the plant's q at every sample boundary"),
-}};
-inline const FieldList<sim::RotorDynamics, 2> kRotorDynamics{{
+inline const std::array kPlant{
+    field<&sim::PlantSettings::mass_scale>(
+        "mass_scale", Range::positive, 0, 0,
+        "the true mass is mass_scale * `/plant/mass` (for sweeps: mass +-10% is mass_scale in [0.9, 1.1])"),
+    field<&sim::PlantSettings::inertia_scale>("inertia_scale", Range::positive, 0, 0,
+                                              "the true inertia is inertia_scale * `/plant/inertia`"),
+    field<&sim::PlantSettings::efficiency>(
+        "efficiency", Range::any, 0, 0,
+        "thrust per commanded thrust of rotors 1..6 (a partly failed rotor, e.g. "
+        "0.7); applied after the actuators' clipping")
+        .accepts("6 numbers in (0, 1]"),
+    field<&sim::PlantSettings::quaternion_projection>(
+        "quaternion_projection", Range::any, 0, 0,
+        "renormalise the plant's quaternion at every sample boundary (and restart CVODE from there). CVODE's "
+        "own "
+        "`CVodeSetProjFn` serves BDF only, and the default method is Adams. The summary's "
+        "`plant.max_quaternion_norm_error` reports the largest | |q| - 1 | at a sample boundary: the drift "
+        "accumulated over the run without projection (about 7e-7 over 20 s of recommended case 1), one "
+        "sample's drift with it (about 6e-11)"),
+};
+inline const std::array kRotorDynamics{
     field<&sim::RotorDynamics::time_constant>("rotor_time_constant", Range::non_negative, 0, 0,
-                                              "first-order thrust lag tau [s] (0: none)"),
+                                              "tau [s] of a first-order thrust lag per rotor, tau T_dot = "
+                                              "T_set - T, six more states of the plant's ODE "
+                                              "(CVODE). 0: the thrust follows the command at once. The "
+                                              "rotors start spun up to their first command; a "
+                                              "stopped rotor spins down through the lag. With a lag the "
+                                              "trace's u1..u6 are the rotors' thrusts at t_k "
+                                              "(the command stays in u*_cmd)"),
     field<&sim::RotorDynamics::rate_limit>("thrust_rate_limit", Range::non_negative, 0, 0,
-                                           "largest |dT/dt| of a rotor [N/s] (0: none; needs tau > 0)"),
-}};
+                                           "largest |T_dot| of a rotor [N/s] (0: none); needs "
+                                           "`rotor_time_constant` > 0"),
+};
 
 /// /plant/disturbance.
-inline const FieldList<sim::DisturbanceSettings, 6> kDisturbance{{
-    field<&sim::DisturbanceSettings::force>("force", Range::any, 0, 0, "constant force, world frame [N] (wind)"),
+inline const std::array kDisturbance{
+    field<&sim::DisturbanceSettings::force>("force", Range::any, 0, 0,
+                                            "constant force, world frame [N] (a steady wind)"),
     field<&sim::DisturbanceSettings::torque>("torque", Range::any, 0, 0, "constant torque, body frame [N m]"),
-    field<&sim::DisturbanceSettings::force_noise_std>("force_noise_std", Range::non_negative, 0, 0, "[N] per component"),
-    field<&sim::DisturbanceSettings::torque_noise_std>("torque_noise_std", Range::non_negative, 0, 0, "[N m] per component"),
-    field<&sim::DisturbanceSettings::correlation_time>("correlation_time", Range::non_negative, 0, 0,
-                                                       "gust correlation time [s] (0: white, held per sample)"),
-    field<&sim::DisturbanceSettings::seed>("seed", Range::integer, 0, 9007199254740991L, "noise seed (at most 2^53 - 1)"),
-}};
-
-/// /sensors/attitude and /sensors/body_rates, beside saturation (absent: no limit).
-inline const FieldList<sim::SensorChannel, 1> kSensorBias{{
-    field<&sim::SensorChannel::bias>("bias", Range::any, 0, 0, "constant bias per component (roll, pitch, yaw [rad]; rates [rad/s])"),
-}};
+    field<&sim::DisturbanceSettings::force_noise_std>("force_noise_std", Range::non_negative, 0, 0,
+                                                      "[N] per component"),
+    field<&sim::DisturbanceSettings::torque_noise_std>("torque_noise_std", Range::non_negative, 0, 0,
+                                                       "[N m] per component"),
+    field<&sim::DisturbanceSettings::correlation_time>(
+        "correlation_time", Range::non_negative, 0, 0,
+        "0: white noise, a new draw every sample; > 0: a first-order Gauss-Markov gust with this correlation "
+        "time "
+        "[s] and the same standard deviation, d_k+1 = a d_k + sqrt(1 - a^2) sigma n_k, a = exp(-dt / T_c)"),
+    field<&sim::DisturbanceSettings::seed>(
+        "seed", Range::integer, 0, 9007199254740991L,
+        "of the noise (the sensors' generator, the same on every platform, on a "
+        "stream of its own: equal seeds do not give the sensors' noise)"),
+};
 
 /// /output.
-inline const FieldList<OutputSection, 2> kOutput{{
-    field<&OutputSection::trace>("trace", Range::any, 0, 0, "write trace.csv"),
-    field<&OutputSection::trace_every>("trace_every", Range::integer, 1, 1000000000L, "write every k-th sample"),
-}};
+inline const std::array kOutput{
+    field<&OutputSection::trace>("trace", Range::any, 0, 0, "write `trace.csv`"),
+    field<&OutputSection::trace_every>("trace_every", Range::integer, 1, 1000000000L,
+                                       "write every k-th sample (the final sample is always written)"),
+};
 
 }  // namespace hexmpc::io::fields

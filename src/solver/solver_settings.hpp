@@ -34,6 +34,8 @@ enum class Shooting { single, multiple };
 inline constexpr NameTable<Shooting, 2> kShootingNames{
     {{Shooting::single, "single"}, {Shooting::multiple, "multiple"}}};
 
+// The scenario's /controller settings; each is documented once, on its field in
+// io/scenario_fields.hpp (configs/README.md's table is generated from there).
 struct SolverSettings {
   int N = 50;              // grid points on the horizon (Table 5)
   double Tf = 1.0;         // final horizon length T_f of (16) [s]
@@ -44,39 +46,18 @@ struct SolverSettings {
   double fd_step = 1e-8;   // h of the forward-difference products (not given by the paper)
   double newton_tolerance = 1e-10;  // ||residual of (17)||_2 at which the start-up stops
   int newton_max_iterations = 50;
-  /// An update whose ||F(U(t), x(t), t)||_2 exceeds this reports residual_limit. A run that
-  /// tracks the optimum keeps ||F|| far below 1; 1e3 marks a run that has certainly left it.
-  double residual_limit = 1e3;
+  double residual_limit = 1e3;  // ||F||_2 above this: the update reports residual_limit
   Preconditioner preconditioner = Preconditioner::none;
   Method method = Method::continuation;
   Shooting shooting = Shooting::single;
-  /// GMRES iterations of one Newton-GMRES correction (CgmresSolver::correct), which the converged
-  /// reference and the residual safeguard share.
-  int correction_kmax = 30;
-  /// The converged reference: Newton-GMRES steps per sample until ||F||_2 <= solve_tolerance, at
-  /// most solve_max_iterations.
-  double solve_tolerance = 1e-6;
-  int solve_max_iterations = 20;
-  /// The residual safeguard of the continuation: when ||F(U(t), x(t), t)||_2 exceeds
-  /// safeguard_threshold at the start of an update, up to safeguard_corrections damped
-  /// Newton-GMRES corrections of U(t) before the continuation step (0: off, the paper's method).
-  double safeguard_threshold = 1.0;
-  int safeguard_corrections = 0;
-  /// A trust region on the continuation step: when max_k |dt U_dot_k| exceeds step_limit, the
-  /// step dt U_dot is scaled down to it (0: off, the paper's method). It bounds the damage of an
-  /// update where dF/dU is nearly singular (a fold of the solution path), where U_dot blows up.
-  double step_limit = 0.0;
-  /// A restart of the method: when ||F(U(t), x(t), t)||_2 at the start of an update exceeds
-  /// restart_threshold, U is solved afresh by the start-up (17) at x(t) and the horizon (16)
-  /// grows again from T = 0 at t (t0 = t), before the continuation step (0: off, the paper's
-  /// method). The zero-horizon problem is always solved in a few Newton steps, so the solution
-  /// tracked stays bounded when the continuation has lost it; the vehicle flies on a short
-  /// horizon for a while.
-  double restart_threshold = 0.0;
-  /// Diagnostics only, not part of the method: the controller writes the horizon length T(t) and,
-  /// for the quaternion model, the largest and smallest |q_i| of its prediction (12a) along the
-  /// horizon to the trace (an extra forward sweep per sample, outside the timed update).
-  bool prediction_diagnostics = false;
+  int correction_kmax = 30;        // GMRES iterations of one Newton-GMRES correction (correct())
+  double solve_tolerance = 1e-6;   // converged reference: ||F||_2 to reach per sample ...
+  int solve_max_iterations = 20;   // ... in at most this many Newton-GMRES steps
+  double safeguard_threshold = 1.0;  // residual safeguard: ||F||_2 above which it corrects ...
+  int safeguard_corrections = 0;     // ... with up to this many corrections (0: off)
+  double step_limit = 0.0;  // trust region: largest |dt U_dot| entry per update (0: off)
+  double restart_threshold = 0.0;  // ||F||_2 above which U restarts from (17), T from 0 (0: off)
+  bool prediction_diagnostics = false;  // trace T(t) and the predicted |q_i| range (diagnostics only)
 };
 
 /// Throws hexmpc::ParameterError naming the field ("/N", "/kmax", ...): N >= 1; Tf, alpha, zeta,

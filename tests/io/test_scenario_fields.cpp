@@ -1,6 +1,9 @@
 // The field lists of io/scenario_fields.hpp: each reads what it writes, an absent key keeps the
-// struct's default, the range is enforced, and configs/README.md documents every field.
+// struct's default, the range is enforced, and an enum is read and written by its names
+// (configs/README.md's table of them: test_configs_readme.cpp).
 #include <gtest/gtest.h>
+
+#include <stdexcept>
 
 #include "io/errors.hpp"
 #include "io/scenario_fields.hpp"
@@ -10,36 +13,6 @@ namespace hexmpc::test {
 namespace {
 
 using nlohmann::json;
-
-template <class S, std::size_t N>
-void expect_documented(const std::string& readme, const std::string& section, const io::FieldList<S, N>& list) {
-  for (const auto& f : list) {
-    EXPECT_NE(readme.find("`" + section + "/" + f.name + "`"), std::string::npos) << section << "/" << f.name;
-    EXPECT_GT(std::string(f.doc).size(), 0u) << f.name;
-  }
-}
-
-TEST(ScenarioFields, EveryFieldIsInTheConfigsReadme) {
-  const std::string readme = read_file(source_path("configs/README.md"));
-  expect_documented(readme, "/airframe", io::fields::kAirframe);
-  expect_documented(readme, "/controller", io::fields::kSolver);
-  expect_documented(readme, "/controller", io::fields::kBoundSettings);
-  expect_documented(readme, "/controller", io::fields::kModelSettings);
-  expect_documented(readme, "/simulation/integrator", io::fields::kIntegrator);
-  expect_documented(readme, "/simulation/recovery", io::fields::kRecovery);
-  expect_documented(readme, "/simulation/failure_response", io::fields::kFailureResponse);
-  expect_documented(readme, "/sensors/position", io::fields::kSensorChannel);
-  expect_documented(readme, "/sensors/attitude", io::fields::kSensorChannel);
-  expect_documented(readme, "/output", io::fields::kOutput);
-  expect_documented(readme, "/cost", io::fields::kCost);
-  expect_documented(readme, "/cost", io::fields::kTerminalCost);
-  expect_documented(readme, "/sensors", io::fields::kSensors);
-  expect_documented(readme, "/sensors/attitude", io::fields::kSensorBias);
-  expect_documented(readme, "/sensors/body_rates", io::fields::kSensorBias);
-  expect_documented(readme, "/plant", io::fields::kPlant);
-  expect_documented(readme, "/plant", io::fields::kRotorDynamics);
-  expect_documented(readme, "/plant/disturbance", io::fields::kDisturbance);
-}
 
 TEST(ScenarioFields, AbsentKeysKeepTheDefaultsAndWrittenValuesReadBack) {
   const json empty = json::object();
@@ -98,6 +71,79 @@ TEST(ScenarioFields, RangesAreEnforcedWithThePath) {
   io::ObjectReader o(big, "f.json", "/output");
   io::OutputSection out;
   EXPECT_THROW(io::read_fields(o, out, io::fields::kOutput), io::InputError);
+}
+
+// The count is the compiler's: one entry per field, none null.
+static_assert(std::tuple_size_v<std::decay_t<decltype(io::fields::kSolver)>> == 20);
+
+TEST(ScenarioFields, NoEntryIsNull) {
+  for (const auto& f : io::fields::kSolver) {
+    EXPECT_NE(f.name, nullptr);
+    EXPECT_NE(f.read, nullptr) << f.name;
+    EXPECT_NE(f.write, nullptr) << f.name;
+    EXPECT_NE(f.type_text, nullptr) << f.name;
+    EXPECT_NE(f.default_text, nullptr) << f.name;
+  }
+}
+
+TEST(ScenarioFields, EnumsAreReadAndWrittenByTheirNames) {
+  const json given = {{"method", "converged"}, {"shooting", "multiple"}, {"preconditioner", "stage_block"}};
+  io::ObjectReader r(given, "f.json", "/controller");
+  solver::SolverSettings s;
+  io::read_fields(r, s, io::fields::kSolver);
+  r.finish();
+  EXPECT_EQ(s.method, solver::Method::converged);
+  EXPECT_EQ(s.shooting, solver::Shooting::multiple);
+  EXPECT_EQ(s.preconditioner, solver::Preconditioner::stage_block);
+  json j = json::object();
+  io::write_fields(j, s, io::fields::kSolver);
+  EXPECT_EQ(j["method"], "converged");
+  EXPECT_EQ(j["shooting"], "multiple");
+  EXPECT_EQ(j["preconditioner"], "stage_block");
+
+  io::CgmresSection g;
+  const json model = {{"model", "euler"}, {"bounds", "fischer_burmeister"}};
+  io::ObjectReader m(model, "f.json", "/controller");
+  io::read_fields(m, g, io::fields::kCgmres);
+  EXPECT_EQ(g.model, sim::AttitudeModel::euler);
+  EXPECT_EQ(g.bounds, ocp::BoundFormulation::fischer_burmeister);
+
+  const json bad = {{"shooting", "triple"}};
+  io::ObjectReader b(bad, "f.json", "/controller");
+  try {
+    io::read_fields(b, s, io::fields::kSolver);
+    FAIL() << "an unknown name accepted";
+  } catch (const io::InputError& e) {
+    EXPECT_EQ(e.path(), "/controller/shooting");
+    EXPECT_NE(std::string(e.what()).find(R"(expected one of "single", "multiple", got "triple")"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(ScenarioFields, DocsTakeTypeAndDefaultFromTheField) {
+  const auto find = [](const auto& list, const std::string& name) {
+    for (const auto& f : list)
+      if (name == f.name) return f;
+    throw std::runtime_error("no field " + name);
+  };
+  const auto N = find(io::fields::kSolver, "N");
+  EXPECT_EQ(N.type_text(N), "integer 1..100000");
+  EXPECT_EQ(N.default_text(), "50");
+  const auto fd = find(io::fields::kSolver, "fd_step");
+  EXPECT_EQ(fd.type_text(fd), "number > 0");
+  EXPECT_EQ(fd.default_text(), "1e-8");
+  const auto method = find(io::fields::kSolver, "method");
+  EXPECT_EQ(method.type_text(method), "`\"continuation\"` or `\"converged\"`");
+  EXPECT_EQ(method.default_text(), "`\"continuation\"`");
+  const auto w = find(io::fields::kCost, "state_weights");
+  EXPECT_EQ(w.type_text(w), "13 numbers >= 0");
+  const auto q = find(io::fields::kCost, "quaternion_reference");
+  EXPECT_EQ(q.default_text(), "[1, 0, 0, 0]");
+  const auto seed = find(io::fields::kSensors, "seed");
+  EXPECT_EQ(seed.type_text(seed), "integer 0..2^53 - 1");
+  EXPECT_TRUE(io::has_field(io::fields::kSolver, "kmax"));
+  EXPECT_FALSE(io::has_field(io::fields::kSolver, "thrusts"));
 }
 
 }  // namespace
