@@ -232,12 +232,23 @@ ObjectReader ObjectReader::object(const std::string& key) {
 }
 
 void ObjectReader::finish() const {
+  finish("", [](const std::string&) { return std::string(); });
+}
+
+void ObjectReader::finish(const std::string& variant,
+                          const std::function<std::string(const std::string&)>& owner) const {
   if (!v_.is_object()) return;
   for (const auto& [key, value] : v_.items()) {
     if (known_.count(key)) continue;
     std::string list;
     for (const auto& k : known_) list += (list.empty() ? "" : ", ") + k;
-    throw InputError(file_, child_path(key), "unknown key (this object accepts: " + list + ")");
+    const std::string elsewhere = owner(key);
+    if (elsewhere.empty()) {
+      throw InputError(file_, child_path(key), "unknown key (this object accepts: " + list + ")");
+    }
+    throw InputError(file_, child_path(key),
+                     "unknown key: " + key + " is a setting of " + elsewhere + " (this object, " + variant +
+                         ", accepts: " + list + ")");
   }
 }
 

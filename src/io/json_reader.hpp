@@ -3,6 +3,7 @@
 // finite, and every error names the file, the JSON path and what was expected.
 #include <array>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <set>
 #include <string>
@@ -66,6 +67,10 @@ class ObjectReader {
 
   /// Throws on any key that was never asked for, listing the keys this object accepts.
   void finish() const;
+  /// finish() for an object whose keys depend on a choice made in it (its "type"): `owner(key)`
+  /// names the choice an unknown key belongs to, e.g. `/controller/type = "cgmres"` ("": none),
+  /// and the message says so, with `variant` saying what this object is (`of type "open_loop"`).
+  void finish(const std::string& variant, const std::function<std::string(const std::string&)>& owner) const;
   [[noreturn]] void fail(const std::string& key, const std::string& message) const;
 
  private:

@@ -387,4 +387,11 @@ inline const std::array kOutput{
                                        "write every k-th sample (the final sample is always written)"),
 };
 
+/// Whether `key` is a setting of /controller with type cgmres (for the message naming where an
+/// unknown key of another type belongs).
+inline bool is_cgmres_key(const std::string& key) {
+  return has_field(kCgmres, key) || has_field(kSolver, key) || has_field(kBoundSettings, key) ||
+         has_field(kModelSettings, key);
+}
+
 }  // namespace hexmpc::io::fields

@@ -88,11 +88,18 @@ CgmresSection read_cgmres(ObjectReader& r, double dt, const FailureSection& f) {
 ControllerSection read_controller(ObjectReader r, const model::AirframeParameters& a, const FailureSection& f,
                                   const std::filesystem::path& base_dir, ReadForm form) {
   ControllerSection c;
+  const bool type_given = r.has("type");
   read_fields(r, c, fields::kController);
   if (c.type == ControllerType::open_loop) {
     c.open_loop = read_open_loop(r, a, f, base_dir, form);
   } else {
     c.cgmres = read_cgmres(r, c.dt, f);
+  }
+  if (!type_given && c.type == ControllerType::open_loop) {
+    // The type was left to its default: a C/GMRES setting here means "type": "cgmres" was forgotten.
+    r.finish("of type \"open_loop\"", [](const std::string& key) {
+      return fields::is_cgmres_key(key) ? std::string("/controller/type = \"cgmres\"") : std::string();
+    });
   }
   r.finish();
   return c;

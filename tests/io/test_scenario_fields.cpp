@@ -144,6 +144,8 @@ TEST(ScenarioFields, DocsTakeTypeAndDefaultFromTheField) {
   EXPECT_EQ(seed.type_text(seed), "integer 0..2^53 - 1");
   EXPECT_TRUE(io::has_field(io::fields::kSolver, "kmax"));
   EXPECT_FALSE(io::has_field(io::fields::kSolver, "thrusts"));
+  EXPECT_TRUE(io::fields::is_cgmres_key("bounds"));
+  EXPECT_FALSE(io::fields::is_cgmres_key("dt"));
 }
 
 }  // namespace
