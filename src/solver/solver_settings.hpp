@@ -50,13 +50,13 @@ struct SolverSettings {
   Preconditioner preconditioner = Preconditioner::none;
   Method method = Method::continuation;
   Shooting shooting = Shooting::single;
-  int correction_kmax = 30;        // GMRES iterations of one Newton-GMRES correction (correct())
-  double solve_tolerance = 1e-6;   // converged reference: ||F||_2 to reach per sample ...
-  int solve_max_iterations = 20;   // ... in at most this many Newton-GMRES steps
-  double safeguard_threshold = 1.0;  // residual safeguard: ||F||_2 above which it corrects ...
-  int safeguard_corrections = 0;     // ... with up to this many corrections (0: off)
-  double step_limit = 0.0;  // trust region: largest |dt U_dot| entry per update (0: off)
-  double restart_threshold = 0.0;  // ||F||_2 above which U restarts from (17), T from 0 (0: off)
+  int correction_kmax = 30;             // GMRES iterations of one Newton-GMRES correction (correct())
+  double solve_tolerance = 1e-6;        // converged reference: ||F||_2 to reach per sample ...
+  int solve_max_iterations = 20;        // ... in at most this many Newton-GMRES steps
+  double safeguard_threshold = 1.0;     // residual safeguard: ||F||_2 above which it corrects ...
+  int safeguard_corrections = 0;        // ... with up to this many corrections (0: off)
+  double step_limit = 0.0;              // trust region: largest |dt U_dot| entry per update (0: off)
+  double restart_threshold = 0.0;       // ||F||_2 above which U restarts from (17), T from 0 (0: off)
   bool prediction_diagnostics = false;  // trace T(t) and the predicted |q_i| range (diagnostics only)
 };
 
