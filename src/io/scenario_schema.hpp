@@ -1,5 +1,5 @@
 #pragma once
-// The scenario's settings as one table, generated from the field lists (io/scenario_fields.hpp)
+// The scenario's settings as one table, generated from the field lists (io/scenario_fields*.hpp)
 // and, for the sections with structure of their own, the rows written beside them here:
 // configs/README.md's settings table is this text (a test fails when the committed file is stale).
 #include <string>
@@ -23,7 +23,7 @@ std::string settings_table_markdown();
 
 /// The markers around the generated table in configs/README.md.
 inline constexpr const char* kSettingsTableBegin =
-    "<!-- settings table: generated from src/io/scenario_fields.hpp and src/io/scenario_schema.cpp; "
+    "<!-- settings table: generated from src/io/scenario_fields*.hpp and src/io/scenario_schema.cpp; "
     "HEXMPC_UPDATE_DOCS=1 hexmpc_tests --gtest_filter='ConfigsReadme.*' rewrites it -->";
 inline constexpr const char* kSettingsTableEnd = "<!-- end of the generated settings table -->";
 

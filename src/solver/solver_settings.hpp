@@ -35,7 +35,7 @@ inline constexpr NameTable<Shooting, 2> kShootingNames{
     {{Shooting::single, "single"}, {Shooting::multiple, "multiple"}}};
 
 // The scenario's /controller settings; each is documented once, on its field in
-// io/scenario_fields.hpp (configs/README.md's table is generated from there).
+// io/scenario_fields_controller.hpp (configs/README.md's table is generated from there).
 struct SolverSettings {
   int N = 50;              // grid points on the horizon (Table 5)
   double Tf = 1.0;         // final horizon length T_f of (16) [s]
