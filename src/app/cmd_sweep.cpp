@@ -3,8 +3,8 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <tuple>
 #include <ostream>
+#include <tuple>
 
 #include "app/commands.hpp"
 #include "app/exit_codes.hpp"
@@ -31,14 +31,17 @@ struct SweepArgs {
 
 void add_sweep_command(CLI::App& app, CommandContext& ctx) {
   auto args = std::make_shared<SweepArgs>();
-  auto* sub = app.add_subcommand("sweep", "Run a sweep file's runs in parallel: DIR/results.csv, one row per run (resumable)");
+  auto* sub = app.add_subcommand(
+      "sweep", "Run a sweep file's runs in parallel: DIR/results.csv, one row per run (resumable)");
   sub->add_option("spec", args->spec, "Sweep JSON file (see docs/sweeps.md)")->required();
   sub->add_option("--out,-o", args->out, "Output directory (required unless --list)");
   sub->add_option("--jobs,-j", args->jobs, "Runs in parallel (default: the hardware threads)");
-  sub->add_option("--shard", args->shard,
-                  "Run only shard K of N (every N-th run), e.g. 2/8; default from SLURM_ARRAY_TASK_ID/COUNT, else 1/1");
+  sub->add_option(
+      "--shard", args->shard,
+      "Run only shard K of N (every N-th run), e.g. 2/8; default from SLURM_ARRAY_TASK_ID/COUNT, else 1/1");
   sub->add_option("--id", args->ids, "Run only this run id (repeatable), e.g. one line of --list");
-  sub->add_option("--traces", args->traces, "Per-run DIR/runs/<id>/ trace.csv and summary.json: none, all or failed")
+  sub->add_option("--traces", args->traces,
+                  "Per-run DIR/runs/<id>/ trace.csv and summary.json: none, all or failed")
       ->check(CLI::IsMember(names_of(batch::kTraceModeNames)));
   sub->add_flag("--list", args->list, "Print the run ids (of the shard), one per line, and run nothing");
   sub->add_flag("--quiet,-q", args->quiet, "Print nothing on success");
@@ -58,7 +61,8 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
       batch::Expansion e;
       try {
         spec = batch::load_sweep_spec(args->spec);
-        if (const std::string refused = io::check_sweep(batch::count_runs(spec), 0, 0, {}, args->allow_large); !refused.empty()) {
+        if (const std::string refused = io::check_sweep(batch::count_runs(spec), 0, 0, {}, args->allow_large);
+            !refused.empty()) {
           ctx.err << "hexmpc sweep: " << args->spec << ": refused: " << refused << "\n";
           return kExitBadInput;
         }
@@ -90,7 +94,9 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
           ctx.err << "hexmpc sweep: " << err.what() << "\n";
           return kExitBadInput;
         }
-        if (const std::string refused = batch::check_sweep_limits(selected, o.traces, o.jobs, args->allow_large); !refused.empty()) {
+        if (const std::string refused =
+                batch::check_sweep_limits(selected, o.traces, o.jobs, args->allow_large);
+            !refused.empty()) {
           ctx.err << "hexmpc sweep: " << args->spec << ": refused: " << refused << "\n";
           return kExitBadInput;
         }
@@ -114,9 +120,10 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
       if (rep.interrupted) code = exit_code_for_signal(signal);
       if (!args->quiet || code != kExitOk) {
         std::ostream& os = code == kExitOk ? ctx.out : ctx.err;
-        os << "sweep " << spec.name << ": " << rep.selected << " of " << rep.total << " runs in shard " << k << "/" << n
-           << ", " << rep.skipped << " already done, ran " << rep.ran << " (" << rep.failed << " failed, " << rep.errors
-           << " errors) on " << o.jobs << " jobs in " << rep.wall_s << " s (closed loops " << rep.run_wall_s << " s)";
+        os << "sweep " << spec.name << ": " << rep.selected << " of " << rep.total << " runs in shard " << k
+           << "/" << n << ", " << rep.skipped << " already done, ran " << rep.ran << " (" << rep.failed
+           << " failed, " << rep.errors << " errors) on " << o.jobs << " jobs in " << rep.wall_s
+           << " s (closed loops " << rep.run_wall_s << " s)";
         if (rep.torn_line_dropped) os << "; a torn last line of results.csv was dropped (its run was re-run)";
         if (rep.interrupted) os << "; interrupted: re-run the same command to resume";
         os << "; results in " << rep.results_file.string() << "\n";

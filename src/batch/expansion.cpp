@@ -22,7 +22,8 @@ constexpr double kPi = 3.14159265358979323846;
 class Stream {
  public:
   Stream(std::uint64_t seed, std::size_t axis, std::size_t k)
-      : state_(splitmix64(splitmix64(seed ^ 0x5eed5eed5eed5eedull) ^ splitmix64(axis + 1) * 31 ^ splitmix64(k + 0x1000000ull))) {}
+      : state_(splitmix64(splitmix64(seed ^ 0x5eed5eed5eed5eedull) ^ splitmix64(axis + 1) * 31 ^
+                          splitmix64(k + 0x1000000ull))) {}
   double uniform01() {  // in [0, 1)
     state_ = splitmix64(state_);
     return static_cast<double>(state_ >> 11) * 0x1.0p-53;
@@ -52,7 +53,8 @@ void set_value(json& doc, const std::string& pointer, const json& value, const S
     const json resolved = io::parse_scenario(doc, src.file, src.base_dir).resolved;
     if (resolved.contains(parent) && resolved.at(parent).is_array()) doc[parent] = resolved.at(parent);
   }
-  if (pointer == "/initial_state/quaternion" && doc.contains("initial_state") && doc["initial_state"].is_object()) {
+  if (pointer == "/initial_state/quaternion" && doc.contains("initial_state") &&
+      doc["initial_state"].is_object()) {
     doc["initial_state"].erase("euler_angles");  // the swept quaternion replaces the file's attitude
   }
   io::apply_override(doc, pointer + "=" + value.dump(), src.file);
@@ -61,7 +63,8 @@ void set_value(json& doc, const std::string& pointer, const json& value, const S
 }  // namespace
 
 double count_runs(const SweepSpec& spec) {
-  double n = static_cast<double>(spec.scenarios.size()) * static_cast<double>(std::max<std::size_t>(1, spec.cases.size()));
+  double n = static_cast<double>(spec.scenarios.size()) *
+             static_cast<double>(std::max<std::size_t>(1, spec.cases.size()));
   for (const auto& a : spec.grid) n *= static_cast<double>(a.values.size());
   if (!spec.random.empty()) n *= static_cast<double>(spec.count);
   return n;
@@ -75,22 +78,28 @@ std::string format_number(double v) {
   return std::string(buf, r.ptr);
 }
 
-std::vector<double> random_sample(const RandomAxis& a, std::uint64_t seed, std::size_t axis_index, std::size_t k) {
+std::vector<double> random_sample(const RandomAxis& a, std::uint64_t seed, std::size_t axis_index,
+                                  std::size_t k) {
   Stream s(seed, axis_index, k);
   switch (a.distribution) {
-    case Distribution::uniform: return {a.min + (a.max - a.min) * s.uniform01()};
-    case Distribution::log_uniform: return {std::exp(std::log(a.min) + (std::log(a.max) - std::log(a.min)) * s.uniform01())};
+    case Distribution::uniform:
+      return {a.min + (a.max - a.min) * s.uniform01()};
+    case Distribution::log_uniform:
+      return {std::exp(std::log(a.min) + (std::log(a.max) - std::log(a.min)) * s.uniform01())};
     case Distribution::normal: {
       for (int tries = 0; tries < 100000; ++tries) {
         const double v = a.mean + a.stddev * s.standard_normal();
         if (!a.bounded || (v >= a.min && v <= a.max)) return {v};
       }
-      throw InputError("", "", "normal distribution of axis \"" + a.name + "\": no sample inside [min, max] in 100000 draws");
+      throw InputError(
+          "", "",
+          "normal distribution of axis \"" + a.name + "\": no sample inside [min, max] in 100000 draws");
     }
     case Distribution::unit_quaternion: {  // Shoemake's uniform random rotation, scalar first
       const double u1 = s.uniform01(), u2 = s.uniform01(), u3 = s.uniform01();
       const double a1 = std::sqrt(1.0 - u1), a2 = std::sqrt(u1);
-      return {a2 * std::cos(2 * kPi * u3), a1 * std::sin(2 * kPi * u2), a1 * std::cos(2 * kPi * u2), a2 * std::sin(2 * kPi * u3)};
+      return {a2 * std::cos(2 * kPi * u3), a1 * std::sin(2 * kPi * u2), a1 * std::cos(2 * kPi * u2),
+              a2 * std::sin(2 * kPi * u3)};
     }
     case Distribution::uniform_ball: {  // direction from normals, radius r u^(1/d)
       std::vector<double> v(static_cast<std::size_t>(a.dimension));
@@ -112,7 +121,8 @@ std::vector<double> random_sample(const RandomAxis& a, std::uint64_t seed, std::
 
 std::vector<std::size_t> shard_indices(std::size_t runs, int k, int n) {
   std::vector<std::size_t> out;
-  for (std::size_t i = static_cast<std::size_t>(k - 1); i < runs; i += static_cast<std::size_t>(n)) out.push_back(i);
+  for (std::size_t i = static_cast<std::size_t>(k - 1); i < runs; i += static_cast<std::size_t>(n))
+    out.push_back(i);
   return out;
 }
 
@@ -122,7 +132,8 @@ Expansion expand(const SweepSpec& spec) {
   if (!spec.cases.empty()) e.parameter_columns.push_back("case");
   for (const auto& a : spec.grid) e.parameter_columns.push_back(a.name);
   for (const auto& a : spec.random) {
-    if (a.width() == 1) e.parameter_columns.push_back(a.name);
+    if (a.width() == 1)
+      e.parameter_columns.push_back(a.name);
     else
       for (int i = 0; i < a.width(); ++i) e.parameter_columns.push_back(a.name + "/" + std::to_string(i));
   }
@@ -131,7 +142,8 @@ Expansion expand(const SweepSpec& spec) {
   std::vector<std::vector<std::vector<double>>> samples(static_cast<std::size_t>(spec.count));
   for (std::size_t a = 0; a < spec.random.size(); ++a) {
     try {
-      for (std::size_t k = 0; k < samples.size(); ++k) samples[k].push_back(random_sample(spec.random[a], spec.seed, a, k));
+      for (std::size_t k = 0; k < samples.size(); ++k)
+        samples[k].push_back(random_sample(spec.random[a], spec.seed, a, k));
     } catch (const InputError& err) {
       throw InputError(spec.file, "/random/axes/" + std::to_string(a), err.message());
     }
@@ -188,8 +200,9 @@ Expansion expand(const SweepSpec& spec) {
           if (spec.sensor_seed == SensorSeed::per_run) {
             if (run.scenario.simulation.sensors.ideal) {
               throw InputError(spec.file, "/sensor_seed",
-                               "\"per_run\" sets /sensors/seed, but run " + std::to_string(run.index) + " (scenario " +
-                                   src.label + where + ") has ideal sensors (/sensors absent or null)");
+                               "\"per_run\" sets /sensors/seed, but run " + std::to_string(run.index) +
+                                   " (scenario " + src.label + where +
+                                   ") has ideal sensors (/sensors absent or null)");
             }
             // The seed comes from the id of the run as written; the run's id then names the
             // seeded scenario, so a results.csv of the other setting is never resumed as this one.
@@ -199,8 +212,10 @@ Expansion expand(const SweepSpec& spec) {
           }
           const auto [it, fresh] = seen.emplace(run.id, run.index);
           if (!fresh) {
-            throw InputError(spec.file, "", "runs " + std::to_string(it->second) + " and " + std::to_string(run.index) +
-                                                " resolve to the same scenario (id " + run.id + "): a value repeated on an axis?");
+            throw InputError(spec.file, "",
+                             "runs " + std::to_string(it->second) + " and " + std::to_string(run.index) +
+                                 " resolve to the same scenario (id " + run.id +
+                                 "): a value repeated on an axis?");
           }
           e.runs.push_back(std::move(run));
         }

@@ -14,13 +14,16 @@ TEST(SweepHostile, BaseFileThatIsNotAnObjectIsBadInput) {
   const auto dir = scratch_dir();
   write_file(dir / "array.json", "[1, 2]");
   write_file(dir / "spec.json", R"({"base": "array.json", "cases": [1]})");
-  for (const auto& args : {std::vector<std::string>{"--list"}, std::vector<std::string>{"--out", (dir / "o").string()}}) {
+  for (const auto& args :
+       {std::vector<std::string>{"--list"}, std::vector<std::string>{"--out", (dir / "o").string()}}) {
     std::vector<std::string> a{"sweep", (dir / "spec.json").string()};
     a.insert(a.end(), args.begin(), args.end());
     const CliResult r = run_cli(a);
     EXPECT_EQ(r.code, 2) << r.err;
-    EXPECT_NE(r.err.find("spec.json: /base: cannot use scenario \"array.json\": "), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("array.json: expected a JSON object, got an array of 2"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("spec.json: /base: cannot use scenario \"array.json\": "), std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("array.json: expected a JSON object, got an array of 2"), std::string::npos)
+        << r.err;
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "o"));
 }
@@ -29,11 +32,14 @@ TEST(SweepHostile, TooManyRunsAreRefusedBeforeExpanding) {
   const auto dir = scratch_dir();
   std::string values;
   for (int i = 0; i < 1001; ++i) values += (i ? "," : "") + std::to_string(i);
-  write_file(dir / "spec.json", R"({"base": {"failure": {"case": 1}}, "grid": [{"pointer": "/initial_state/position/0", "values": [)" +
-                                    values + R"(]}, {"pointer": "/initial_state/position/1", "values": [)" + values + "]}]}");
+  write_file(
+      dir / "spec.json",
+      R"({"base": {"failure": {"case": 1}}, "grid": [{"pointer": "/initial_state/position/0", "values": [)" +
+          values + R"(]}, {"pointer": "/initial_state/position/1", "values": [)" + values + "]}]}");
   const CliResult r = run_cli({"sweep", (dir / "spec.json").string(), "--out", (dir / "o").string()});
   EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_NE(r.err.find("spec.json: refused: the sweep has 1.002e+06 runs, above the limit of 1000000"), std::string::npos)
+  EXPECT_NE(r.err.find("spec.json: refused: the sweep has 1.002e+06 runs, above the limit of 1000000"),
+            std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("--allow-large"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "o"));
@@ -45,7 +51,8 @@ TEST(SweepHostile, TracesAboveTheLimitTogetherAreRefused) {
   const auto dir = scratch_dir();
   write_file(dir / "spec.json", R"({"base": {"simulation": {"duration": 2600}},
     "grid": [{"pointer": "/airframe/mass", "values": [1.6, 1.7]}]})");
-  const CliResult r = run_cli({"sweep", (dir / "spec.json").string(), "--out", (dir / "o").string(), "--traces", "all"});
+  const CliResult r =
+      run_cli({"sweep", (dir / "spec.json").string(), "--out", (dir / "o").string(), "--traces", "all"});
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("refused: the sweep's traces would be about 2.9"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("(2 runs)"), std::string::npos) << r.err;
@@ -54,7 +61,9 @@ TEST(SweepHostile, TracesAboveTheLimitTogetherAreRefused) {
 
 TEST(SweepHostile, OneRunAboveTheLimitIsNamed) {
   const auto dir = scratch_dir();
-  write_file(dir / "spec.json", R"({"base": {"failure": {"case": 1}, "controller": {"type": "cgmres", "N": 100000, "kmax": 1000}},
+  write_file(
+      dir / "spec.json",
+      R"({"base": {"failure": {"case": 1}, "controller": {"type": "cgmres", "N": 100000, "kmax": 1000}},
     "set": {"/output/trace": false}, "grid": [{"pointer": "/airframe/mass", "values": [1.6]}]})");
   const CliResult r = run_cli({"sweep", (dir / "spec.json").string(), "--out", (dir / "o").string()});
   EXPECT_EQ(r.code, 2) << r.err;
@@ -66,9 +75,11 @@ TEST(SweepHostile, OneRunAboveTheLimitIsNamed) {
 TEST(SweepHostile, ParallelRunsAboveTheMemoryLimitAreRefused) {
   // One run needs about 3 GiB (dim U = 1.5e6, kmax 250: the GMRES basis); two at once exceed 4 GiB.
   const auto dir = scratch_dir();
-  write_file(dir / "spec.json", R"({"base": {"failure": {"case": 1}, "controller": {"type": "cgmres", "N": 100000, "kmax": 250},
+  write_file(dir / "spec.json",
+             R"({"base": {"failure": {"case": 1}, "controller": {"type": "cgmres", "N": 100000, "kmax": 250},
     "simulation": {"duration": 0.01}}, "set": {"/output/trace": false}, "grid": [{"pointer": "/airframe/mass", "values": [1.6, 1.7]}]})");
-  const CliResult r = run_cli({"sweep", (dir / "spec.json").string(), "--out", (dir / "o").string(), "-j", "2"});
+  const CliResult r =
+      run_cli({"sweep", (dir / "spec.json").string(), "--out", (dir / "o").string(), "-j", "2"});
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("refused: the sweep's parallel runs would need about 5."), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("lower --jobs"), std::string::npos) << r.err;

@@ -19,14 +19,16 @@ const char* kBase = R"({"failure": {"case": 1}, "simulation": {"duration": 0.01}
 TEST(FuzzRegressions, SetValueWithInvalidUtf8IsBadInput) {
   const auto dir = scratch_dir();
   write_file(dir / "s.json", kBase);
-  CliResult r = run_cli({"validate", (dir / "s.json").string(), "--set", "/controller/type=\"cgmres\"", "--set",
-                         "/controller/kmax=3\xa0"});
+  CliResult r = run_cli({"validate", (dir / "s.json").string(), "--set", "/controller/type=\"cgmres\"",
+                         "--set", "/controller/kmax=3\xa0"});
   EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_NE(r.err.find("/controller/kmax: expected an integer, got the string \"3\xef\xbf\xbd\""), std::string::npos)
+  EXPECT_NE(r.err.find("/controller/kmax: expected an integer, got the string \"3\xef\xbf\xbd\""),
+            std::string::npos)
       << r.err;  // the invalid byte shown as U+FFFD
   r = run_cli({"validate", (dir / "s.json").string(), "--set", "/simulation/duration=1\xa0"});
   EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_NE(r.err.find("/simulation/duration: expected a number, got the string"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("/simulation/duration: expected a number, got the string"), std::string::npos)
+      << r.err;
   // A string field would have carried it into summary.json, whose dump() threw after the run.
   r = run_cli({"run", (dir / "s.json").string(), "--out", (dir / "out").string(), "--set", "/name=bad\xff"});
   EXPECT_EQ(r.code, 2) << r.err;
@@ -39,10 +41,12 @@ TEST(FuzzRegressions, SetValueWithInvalidUtf8IsBadInput) {
 TEST(FuzzRegressions, SetIndexBeyondUnsignedLongIsBadInput) {
   const auto dir = scratch_dir();
   write_file(dir / "s.json", R"({"initial_state": {"position": [0, 0, 0]}})");
-  const CliResult r = run_cli({"validate", (dir / "s.json").string(), "--set", "/initial_state/position/99999999999999999999=1"});
+  const CliResult r = run_cli(
+      {"validate", (dir / "s.json").string(), "--set", "/initial_state/position/99999999999999999999=1"});
   EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_NE(r.err.find("/initial_state/position/99999999999999999999: --set: index out of range of an array of 3"),
-            std::string::npos)
+  EXPECT_NE(
+      r.err.find("/initial_state/position/99999999999999999999: --set: index out of range of an array of 3"),
+      std::string::npos)
       << r.err;
 }
 
