@@ -538,44 +538,7 @@ Scenario parse_scenario(const json& doc, const std::string& file, const std::fil
   return s;
 }
 
-void apply_override(json& doc, const std::string& assignment, const std::string& file) {
-  const auto eq = assignment.find('=');
-  if (eq == std::string::npos || assignment.empty() || assignment[0] != '/') {
-    throw InputError(file, "", "--set expects /json/pointer=VALUE, got \"" + assignment + "\"");
-  }
-  const std::string pointer = assignment.substr(0, eq), text = assignment.substr(eq + 1);
-  json value;
-  try {
-    value = parse_json_strict(text, "--set " + pointer);
-  } catch (const InputError&) {
-    value = text;  // not JSON: a plain string, e.g. --set /controller/model=euler
-  }
-  apply_override(doc, pointer, std::move(value), file);
-}
-
-void apply_override(json& doc, const std::string& pointer, json value, const std::string& file) {
-  try {
-    const json::json_pointer ptr(pointer);
-    if (!ptr.parent_pointer().empty() && !doc.contains(ptr.parent_pointer())) {
-      // Create missing parent objects, as in "--set /cost/yaw_rate_reference/w3bar=-8".
-      doc[ptr.parent_pointer()] = json::object();
-    }
-    const json& parent = ptr.parent_pointer().empty() ? doc : doc.at(ptr.parent_pointer());
-    if (parent.is_array()) {
-      const std::string last = ptr.back();
-      const bool index = !last.empty() && last.find_first_not_of("0123456789") == std::string::npos;
-      // (more than 18 digits would overflow stoul, which throws std::out_of_range)
-      if (!index || last.size() > 18 || std::stoul(last) >= parent.size()) {
-        throw InputError(file, pointer, "--set: index out of range of an array of " + std::to_string(parent.size()));
-      }
-    } else if (!parent.is_object()) {
-      throw InputError(file, pointer, "--set: the parent is " + describe(parent) + ", not an object or array");
-    }
-    doc[ptr] = std::move(value);
-  } catch (const json::exception& e) {
-    throw InputError(file, pointer, std::string("--set: invalid JSON pointer (") + e.what() + ")");
-  }
-}
+// apply_override: src/io/overrides.cpp.
 
 Scenario load_scenario(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
   json doc = read_json_file(file);

@@ -13,7 +13,8 @@ namespace {
 // The hostile scenario files of tests/data/bad/ and what each must give, from its manifest
 // tests/data/bad/expected.json: {"FILE.json": {"path", "expected", optional "exit" (default 2),
 // "validate_exit" (default: exit), "out" (an output directory to use), "names" (the file the
-// message must name, default the scenario), "absent" (the file deliberately does not exist)}}.
+// message must name, default the scenario), "absent" (the file deliberately does not exist), "set"
+// (a --set override given with it)}}.
 struct BadCase {
   std::string name;      // the file name
   std::string path;      // the JSON path the message must name ("" or "/": none)
@@ -23,6 +24,7 @@ struct BadCase {
   std::string out;       // "" : a fresh scratch directory
   std::string names;     // "" : the scenario file
   bool absent = false;
+  std::string set;  // "" : no --set
 };
 
 std::filesystem::path bad_dir() { return source_path("tests/data/bad"); }
@@ -40,6 +42,7 @@ std::vector<BadCase> load_bad_cases() {
     c.out = e.value("out", std::string());
     c.names = e.value("names", std::string());
     c.absent = e.value("absent", false);
+    c.set = e.value("set", std::string());
     cases.push_back(c);
   }
   return cases;
@@ -57,7 +60,11 @@ TEST_P(ScenarioValidation, NamesPathExitsTwoWritesNothing) {
   ASSERT_EQ(std::filesystem::exists(file), !c.absent) << file;
   const auto out = c.out.empty() ? dir / "out" : std::filesystem::path(c.out);
   const bool out_existed = std::filesystem::exists(out);
-  const CliResult r = run_cli({"run", file.string(), "--out", out.string()});
+  auto with_set = [&c](std::vector<std::string> args) {
+    if (!c.set.empty()) args.insert(args.end(), {"--set", c.set});
+    return args;
+  };
+  const CliResult r = run_cli(with_set({"run", file.string(), "--out", out.string()}));
   EXPECT_EQ(r.code, c.exit) << r.err;
   const std::string expected_prefix = file.string() + ": " + c.path;
   EXPECT_NE(r.err.find(c.names.empty() ? file.string() : c.names), std::string::npos) << r.err;
@@ -73,7 +80,7 @@ TEST_P(ScenarioValidation, NamesPathExitsTwoWritesNothing) {
   }
   EXPECT_TRUE(r.out.empty()) << r.out;
   // validate agrees with run (a bad file), or accepts what only run refuses (limits, outputs).
-  const CliResult v = run_cli({"validate", file.string()});
+  const CliResult v = run_cli(with_set({"validate", file.string()}));
   EXPECT_EQ(v.code, c.validate_exit) << v.err;
   if (c.validate_exit == 2) {
     EXPECT_EQ(v.err.substr(v.err.find(':') + 2), r.err.substr(r.err.find(':') + 2));
