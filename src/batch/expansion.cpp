@@ -7,6 +7,7 @@
 
 #include "batch/run_id.hpp"
 #include "io/errors.hpp"
+#include "io/overrides.hpp"
 
 namespace hexmpc::batch {
 
@@ -43,21 +44,31 @@ std::string cell(const json& v) {
   return v.dump();
 }
 
-// Sets doc[pointer] = value. An element of an array that the document leaves to its default
-// (e.g. /cost/state_weights/10 when the file gives no state_weights) is set inside the resolved
-// default array, so single weights are addressable whatever the base spells out.
-void set_value(json& doc, const std::string& pointer, const json& value, const ScenarioSource& src) {
-  const json::json_pointer ptr(pointer);
-  const json::json_pointer parent = ptr.parent_pointer();
-  if (!parent.empty() && !doc.contains(parent)) {
-    const json resolved = io::parse_scenario(doc, src.file, src.base_dir).resolved;
-    if (resolved.contains(parent) && resolved.at(parent).is_array()) doc[parent] = resolved.at(parent);
+// An array that the document leaves to its default and the pointer goes into (e.g.
+// /cost/state_weights of /cost/state_weights/10 when the file gives no state_weights) is first
+// copied from the resolved scenario, so single weights are addressable whatever the base spells out.
+// It is the longest part of the pointer that the document lacks and the resolved scenario holds,
+// when that is an array: so an index beyond its end is refused as one.
+void fill_default_array(json& doc, const std::string& pointer, const ScenarioSource& src) {
+  std::string part = pointer.substr(0, pointer.rfind('/'));  // check_pointer: it begins with '/'
+  if (part.empty() || io::value_at(doc, part, src.file)) return;
+  const json resolved = io::parse_scenario(doc, src.file, src.base_dir).resolved;
+  for (; !part.empty() && !io::value_at(doc, part, src.file); part = part.substr(0, part.rfind('/'))) {
+    if (const json* r = io::value_at(resolved, part, src.file)) {
+      if (r->is_array()) io::apply_override(doc, part, *r, src.file);
+      return;
+    }
   }
+}
+
+// Sets doc[pointer] = value through io::apply_override (no index beyond an array's end).
+void set_value(json& doc, const std::string& pointer, const json& value, const ScenarioSource& src) {
+  fill_default_array(doc, pointer, src);
   if (pointer == "/initial_state/quaternion" && doc.contains("initial_state") &&
       doc["initial_state"].is_object()) {
     doc["initial_state"].erase("euler_angles");  // the swept quaternion replaces the file's attitude
   }
-  io::apply_override(doc, pointer + "=" + value.dump(), src.file);
+  io::apply_override(doc, pointer, value, src.file);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // nothing.
 #include <gtest/gtest.h>
 
+#include "support/child_process.hpp"
 #include "support/cli.hpp"
 
 namespace hexmpc::test {
@@ -83,6 +84,60 @@ TEST(SweepHostile, ParallelRunsAboveTheMemoryLimitAreRefused) {
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("refused: the sweep's parallel runs would need about 5."), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("lower --jobs"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "o"));
+}
+
+// Issue 25: the sweep path of the --set finding. Under a 2 GB `ulimit -v`, `sweep SPEC --list`
+// with this "set" padded /cost/dummy_weights with 55 million nulls, and destroying them at the
+// InputError allocated as much again inside a destructor: "terminate called after throwing an
+// instance of 'std::bad_alloc'" (exit 134). Now exit 2 naming the pointer, in constant memory.
+TEST(SweepHostile, SetThroughAMissingElementIsBadInputInConstantMemory) {
+  const auto dir = scratch_dir();
+  const std::string base = source_path("configs/recommended/case1.json").string();
+  write_file(dir / "spec.json", R"({"base": ")" + base + R"(", "set": {"/cost/dummy_weights/55555555/q": 1},
+    "grid": [{"pointer": "/airframe/mass", "values": [1.6]}]})");
+  const ChildResult r = run_binary({"sweep", (dir / "spec.json").string(), "--list"}, dir, 2000000);
+  EXPECT_EQ(r.code, 2) << "signal " << r.signal << ": " << r.err;
+  EXPECT_EQ(r.err,
+            "hexmpc sweep: " + (dir / "spec.json").string() +
+                ": /cost/dummy_weights/55555555/q: --set: index out of range of an array of 6 at "
+                "/cost/dummy_weights (a pointer passes only through an existing element, 0..5); in run 0 "
+                "(scenario case1)\n");
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_LT(r.max_rss_kb, 256 * 1024);  // the padded array alone took about 0.9 GB
+}
+
+// The same through a grid axis's pointers and a random axis's pointer.
+TEST(SweepHostile, AxisPointerThroughAMissingElementIsBadInputInConstantMemory) {
+  const auto dir = scratch_dir();
+  const std::string base =
+      R"("base": {"failure": {"case": 1}, "controller": {"type": "cgmres"}, "simulation": {"duration": 0.01}})";
+  write_file(dir / "grid.json",
+             "{" + base + R"(, "grid": [{"pointer": ["/airframe/mass", "/cost/state_weights/20000000/x"],
+    "name": "m", "values": [1.6, 1.7]}]})");
+  write_file(dir / "random.json",
+             "{" + base + R"(, "random": {"count": 2, "axes": [{"pointer": "/cost/state_weights/777922337",
+    "distribution": "uniform", "min": 1, "max": 2}]}})");
+  const std::string tail = " (an override replaces an element, 0..12, or appends one at the end, 13 or -)";
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"grid.json",
+       "/cost/state_weights/20000000/x: --set: index out of range of an array of 13 at /cost/state_weights "
+       "(a pointer passes only through an existing element, 0..12); in run 0 (scenario /base)"},
+      {"random.json",
+       "/cost/state_weights/777922337: --set: index out of range of an array of 13 at /cost/state_weights" +
+           tail + "; in run 0 (scenario /base)"},
+  };
+  for (const auto& [file, message] : cases) {
+    for (const auto& extra :
+         {std::vector<std::string>{"--list"}, std::vector<std::string>{"--out", (dir / "o").string()}}) {
+      std::vector<std::string> args{"sweep", (dir / file).string()};
+      args.insert(args.end(), extra.begin(), extra.end());
+      const ChildResult r = run_binary(args, dir, 2000000);
+      EXPECT_EQ(r.code, 2) << file << ": signal " << r.signal << ": " << r.err;
+      EXPECT_EQ(r.err, "hexmpc sweep: " + (dir / file).string() + ": " + message + "\n");
+      EXPECT_LT(r.max_rss_kb, 256 * 1024) << file;
+    }
+  }
   EXPECT_FALSE(std::filesystem::exists(dir / "o"));
 }
 

@@ -1,7 +1,10 @@
 """Every exception type, and bad input from Python named as the CLI names it."""
 import json
 import math
+import os
 import re
+import subprocess
+import sys
 
 import pytest
 
@@ -157,3 +160,57 @@ def test_every_error_is_a_hexmpc_error():
                     (hexmpc.OutputError, 5), (hexmpc.NoSolutionError, 6)]:
         assert issubclass(t, hexmpc.Error) and t.exit_code == code
     assert re.fullmatch(r"\d+\.\d+\.\d+", hexmpc.__version__)
+
+
+# Issue 25: set= through an index beyond an array's end padded the array with nulls before
+# anything checked it (1.36 GB and seconds for /cost/state_weights/20000000/x). Every form of set=
+# and a sweep's "set" and axis pointers go through the same walk: an InputError naming the pointer.
+THROUGH = ("--set: index out of range of an array of 13 at /cost/state_weights "
+           "(a pointer passes only through an existing element, 0..12)")
+
+
+@pytest.mark.parametrize("form", ["dict", "str", "list"])
+def test_set_through_a_missing_element_is_refused(form):
+    pointer = "/cost/state_weights/20000000/x"
+    sets = {"dict": {pointer: 1}, "str": f"{pointer}=1", "list": [f"{pointer}=1"]}[form]
+    with pytest.raises(hexmpc.InputError) as e:
+        hexmpc.validate(config("recommended/case1.json"), set=sets)
+    assert (e.value.path, e.value.message) == (pointer, THROUGH)
+    assert e.value.exit_code == 2
+
+
+def test_set_appends_at_the_end_only():
+    with pytest.raises(hexmpc.InputError) as e:  # appended, then validated: one too many
+        hexmpc.validate(config("recommended/case1.json"), set={"/cost/state_weights/-": 1})
+    assert (e.value.path, e.value.message) == ("/cost/state_weights", "expected 13 numbers, got 14")
+    with pytest.raises(hexmpc.InputError) as e:
+        hexmpc.validate(config("recommended/case1.json"), set={"/cost/state_weights/14": 1})
+    assert e.value.message.startswith("--set: index out of range of an array of 13 at /cost/state_weights (an override")
+
+
+def test_sweep_set_and_axis_through_a_missing_element_are_refused(tmp_path):
+    base = config("recommended/case1.json")
+    for spec in ({"base": base, "set": {"/cost/state_weights/20000000/x": 1}},
+                 {"base": base, "grid": [{"pointer": "/cost/state_weights/20000000/x", "values": [1, 2]}]}):
+        with pytest.raises(hexmpc.InputError) as e:
+            hexmpc.sweep(spec, tmp_path / "out")
+        assert e.value.path == "/cost/state_weights/20000000/x"
+        assert e.value.message.startswith(THROUGH + "; in run 0 (scenario case1")
+    assert not (tmp_path / "out").exists()
+
+
+def test_set_through_a_missing_element_takes_no_memory(tmp_path):
+    """In a child python, whose peak resident memory wait4 reports (the padded array took 1.36 GB)."""
+    code = ("import sys, hexmpc\n"
+            "try:\n"
+            "    hexmpc.validate(sys.argv[1], set={sys.argv[2]: 1})\n"
+            "except hexmpc.InputError as e:\n"
+            "    print(e.message)\n"
+            "    sys.exit(e.exit_code)\n")
+    with open(tmp_path / "out.txt", "w") as out:
+        p = subprocess.Popen([sys.executable, "-c", code, config("recommended/case1.json"),
+                              "/cost/state_weights/20000000/x"], stdout=out, env=os.environ)
+        _, status, usage = os.wait4(p.pid, 0)
+    assert os.waitstatus_to_exitcode(status) == 2
+    assert (tmp_path / "out.txt").read_text() == THROUGH + "\n"
+    assert usage.ru_maxrss < 300 * 1024  # KiB
