@@ -27,6 +27,84 @@ struct SweepArgs {
   bool list = false, quiet = false, allow_large = false;
 };
 
+// Runs the command, mapping every exception to an exit code (InputError 2, OutputError 5, anything
+// else an internal error, 1), so that none leaves the sweep path uncaught.
+template <class Command>
+int guarded(std::ostream& err, Command&& command) {
+  try {
+    return command();
+  } catch (const io::InputError& e) {
+    err << "hexmpc sweep: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const io::OutputError& e) {
+    err << "hexmpc sweep: " << e.what() << "\n";
+    return kExitIo;
+  } catch (const std::exception& e) {
+    err << "hexmpc sweep: internal error: " << e.what() << "\n";
+    return kExitInternal;
+  } catch (...) {
+    err << "hexmpc sweep: internal error: an exception that is not a std::exception\n";
+    return kExitInternal;
+  }
+}
+
+int report(CommandContext& ctx, const SweepArgs& args, const batch::SweepSpec& spec,
+           const batch::SweepOptions& o, const batch::SweepReport& rep, int code) {
+  if (!args.quiet || code != kExitOk) {
+    std::ostream& os = code == kExitOk ? ctx.out : ctx.err;
+    os << "sweep " << spec.name << ": " << rep.selected << " of " << rep.total << " runs in shard "
+       << o.shard_k << "/" << o.shard_n << ", " << rep.skipped << " already done, ran " << rep.ran << " ("
+       << rep.failed << " failed, " << rep.errors << " errors) on " << o.jobs << " jobs in " << rep.wall_s
+       << " s (closed loops " << rep.run_wall_s << " s)";
+    if (rep.torn_line_dropped) os << "; a torn last line of results.csv was dropped (its run was re-run)";
+    if (rep.interrupted) os << "; interrupted: re-run the same command to resume";
+    os << "; results in " << rep.results_file.string() << "\n";
+  }
+  return code;
+}
+
+int sweep(CommandContext& ctx, const SweepArgs& args) {
+  const auto [k, n] = batch::parse_shard(args.shard);
+  const batch::SweepSpec spec = batch::load_sweep_spec(args.spec);
+  if (const std::string refused = io::check_sweep(batch::count_runs(spec), 0, 0, {}, args.allow_large);
+      !refused.empty()) {
+    ctx.err << "hexmpc sweep: " << args.spec << ": refused: " << refused << "\n";
+    return kExitBadInput;
+  }
+  const batch::Expansion e = batch::expand(spec);
+  if (args.list) {
+    for (const auto* r : batch::select_runs(e, k, n, args.ids)) ctx.out << r->id << "\n";
+    return kExitOk;
+  }
+  if (args.out.empty()) {
+    ctx.err << "hexmpc sweep: --out DIR is required (unless --list)\n";
+    return kExitBadInput;
+  }
+  batch::SweepOptions o;
+  o.out_dir = args.out;
+  o.jobs = args.jobs ? args.jobs : batch::default_jobs();
+  o.shard_k = k;
+  o.shard_n = n;
+  o.only_ids = args.ids;
+  o.traces = *value_named(batch::kTraceModeNames, args.traces);  // CLI11 checked the name
+  const std::vector<const batch::RunSpec*> selected = batch::select_runs(e, k, n, args.ids);
+  if (const std::string refused = batch::check_sweep_limits(selected, o.traces, o.jobs, args.allow_large);
+      !refused.empty()) {
+    ctx.err << "hexmpc sweep: " << args.spec << ": refused: " << refused << "\n";
+    return kExitBadInput;
+  }
+  if (isatty(STDERR_FILENO)) o.progress = &ctx.err;
+  batch::SweepReport rep;
+  int signal = 0;
+  {
+    const SignalGuard guard;
+    o.interrupt = guard.interrupt();
+    rep = batch::run_sweep(spec, e, o);
+    signal = guard.received();
+  }
+  return report(ctx, args, spec, o, rep, rep.interrupted ? exit_code_for_signal(signal) : kExitOk);
+}
+
 }  // namespace
 
 void add_sweep_command(CLI::App& app, CommandContext& ctx) {
@@ -49,87 +127,7 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
                 "Run even when the runs, their traces or their memory exceed the limits (README: Limits)");
   sub->footer(kExitCodeHelp);
   sub->callback([&ctx, args] {
-    ctx.action = [&ctx, args]() -> int {
-      int k = 1, n = 1;
-      try {
-        std::tie(k, n) = batch::parse_shard(args->shard);
-      } catch (const io::InputError& err) {
-        ctx.err << "hexmpc sweep: " << err.what() << "\n";
-        return kExitBadInput;
-      }
-      batch::SweepSpec spec;
-      batch::Expansion e;
-      try {
-        spec = batch::load_sweep_spec(args->spec);
-        if (const std::string refused = io::check_sweep(batch::count_runs(spec), 0, 0, {}, args->allow_large);
-            !refused.empty()) {
-          ctx.err << "hexmpc sweep: " << args->spec << ": refused: " << refused << "\n";
-          return kExitBadInput;
-        }
-        e = batch::expand(spec);
-        if (args->list) {
-          for (const auto* r : batch::select_runs(e, k, n, args->ids)) ctx.out << r->id << "\n";
-          return kExitOk;
-        }
-      } catch (const io::InputError& err) {
-        ctx.err << "hexmpc sweep: " << err.what() << "\n";
-        return kExitBadInput;
-      }
-      if (args->out.empty()) {
-        ctx.err << "hexmpc sweep: --out DIR is required (unless --list)\n";
-        return kExitBadInput;
-      }
-      batch::SweepOptions o;
-      o.out_dir = args->out;
-      o.jobs = args->jobs ? args->jobs : batch::default_jobs();
-      o.shard_k = k;
-      o.shard_n = n;
-      o.only_ids = args->ids;
-      o.traces = *value_named(batch::kTraceModeNames, args->traces);  // CLI11 checked the name
-      {
-        std::vector<const batch::RunSpec*> selected;
-        try {
-          selected = batch::select_runs(e, k, n, args->ids);
-        } catch (const io::InputError& err) {
-          ctx.err << "hexmpc sweep: " << err.what() << "\n";
-          return kExitBadInput;
-        }
-        if (const std::string refused =
-                batch::check_sweep_limits(selected, o.traces, o.jobs, args->allow_large);
-            !refused.empty()) {
-          ctx.err << "hexmpc sweep: " << args->spec << ": refused: " << refused << "\n";
-          return kExitBadInput;
-        }
-      }
-      if (isatty(STDERR_FILENO)) o.progress = &ctx.err;
-      batch::SweepReport rep;
-      int code = kExitOk, signal = 0;
-      try {
-        const SignalGuard guard;
-        o.interrupt = guard.interrupt();
-        rep = batch::run_sweep(spec, e, o);
-        signal = guard.received();
-      } catch (const io::InputError& err) {
-        ctx.err << "hexmpc sweep: " << err.what() << "\n";
-        code = kExitBadInput;
-      } catch (const io::OutputError& err) {
-        ctx.err << "hexmpc sweep: " << err.what() << "\n";
-        code = kExitIo;
-      }
-      if (code != kExitOk) return code;
-      if (rep.interrupted) code = exit_code_for_signal(signal);
-      if (!args->quiet || code != kExitOk) {
-        std::ostream& os = code == kExitOk ? ctx.out : ctx.err;
-        os << "sweep " << spec.name << ": " << rep.selected << " of " << rep.total << " runs in shard " << k
-           << "/" << n << ", " << rep.skipped << " already done, ran " << rep.ran << " (" << rep.failed
-           << " failed, " << rep.errors << " errors) on " << o.jobs << " jobs in " << rep.wall_s
-           << " s (closed loops " << rep.run_wall_s << " s)";
-        if (rep.torn_line_dropped) os << "; a torn last line of results.csv was dropped (its run was re-run)";
-        if (rep.interrupted) os << "; interrupted: re-run the same command to resume";
-        os << "; results in " << rep.results_file.string() << "\n";
-      }
-      return code;
-    };
+    ctx.action = [&ctx, args]() -> int { return guarded(ctx.err, [&] { return sweep(ctx, *args); }); };
   });
 }
 

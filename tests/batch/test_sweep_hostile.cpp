@@ -2,6 +2,7 @@
 // nothing.
 #include <gtest/gtest.h>
 
+#include "app/signal_guard.hpp"
 #include "support/child_process.hpp"
 #include "support/cli.hpp"
 
@@ -138,6 +139,22 @@ TEST(SweepHostile, AxisPointerThroughAMissingElementIsBadInputInConstantMemory) 
       EXPECT_LT(r.max_rss_kb, 256 * 1024) << file;
     }
   }
+  EXPECT_FALSE(std::filesystem::exists(dir / "o"));
+}
+
+// No exception leaves the sweep path uncaught: one that is not bad input or an output error is
+// an internal error (exit 1), as for the other commands. (A signal guard held here makes the
+// sweep's own throw std::logic_error.)
+TEST(SweepHostile, AnyOtherExceptionIsAnInternalError) {
+  const auto dir = scratch_dir();
+  write_file(
+      dir / "spec.json",
+      R"({"base": {"simulation": {"duration": 0.01}}, "grid": [{"pointer": "/airframe/mass", "values": [1.6]}]})");
+  const app::SignalGuard held;
+  const CliResult r = run_cli({"sweep", (dir / "spec.json").string(), "--out", (dir / "o").string(), "-q"});
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_EQ(r.err, "hexmpc sweep: internal error: SignalGuard: one at a time\n");
+  EXPECT_TRUE(r.out.empty()) << r.out;
   EXPECT_FALSE(std::filesystem::exists(dir / "o"));
 }
 
