@@ -1,10 +1,35 @@
 #include <exception>
 #include <ostream>
+#include <string>
 
 #include "app/commands.hpp"
 #include "app/exit_codes.hpp"
 
 namespace hexmpc::app {
+
+namespace {
+
+// The first word of the command line that CLI11 left unparsed when it found no subcommand
+// ("recoverable" of `hexmpc recoverable --help`), or "" (none, or a subcommand was found).
+std::string unknown_command(const CLI::App& app) {
+  if (!app.get_subcommands().empty()) return "";
+  for (const std::string& word : app.remaining()) {
+    if (!word.empty() && word[0] != '-') return word;
+  }
+  return "";
+}
+
+int refuse_unknown_command(const CLI::App& app, const std::string& word, std::ostream& err) {
+  std::string names;
+  for (const CLI::App* sub : app.get_subcommands(std::function<bool(const CLI::App*)>())) {
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+  }
+  err << "hexmpc: unknown command \"" << word << "\" (the commands: " << names << ")\n"
+      << "Run 'hexmpc --help' for usage.\n";
+  return kExitBadInput;
+}
+
+}  // namespace
 
 int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
   CLI::App app{
@@ -23,15 +48,22 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
+    // An unknown command is an error with --help too (CLI11 would print the main help).
+    if (const std::string word = unknown_command(app); !word.empty())
+      return refuse_unknown_command(app, word, err);
     out << app.help();
     return kExitOk;
   } catch (const CLI::CallForAllHelp&) {
+    if (const std::string word = unknown_command(app); !word.empty())
+      return refuse_unknown_command(app, word, err);
     out << app.help("", CLI::AppFormatMode::All);
     return kExitOk;
   } catch (const CLI::CallForVersion&) {
     out << app.version() << "\n";
     return kExitOk;
   } catch (const CLI::ParseError& e) {
+    if (const std::string word = unknown_command(app); !word.empty())
+      return refuse_unknown_command(app, word, err);
     err << "hexmpc: " << e.what() << "\n";
     if (e.get_exit_code() == 0) return kExitOk;
     err << "Run 'hexmpc --help' for usage.\n";
@@ -42,6 +74,9 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     return ctx.action();
   } catch (const std::exception& e) {
     err << "hexmpc: internal error: " << e.what() << "\n";
+    return kExitInternal;
+  } catch (...) {
+    err << "hexmpc: internal error: an exception that is not a std::exception\n";
     return kExitInternal;
   }
 }
