@@ -95,7 +95,8 @@ TEST(ScenarioValidationBase, EveryHostileFileIsInTheManifest) {
   for (const auto& c : load_bad_cases())
     if (!c.absent) listed.insert(c.name);
   for (const auto& e : std::filesystem::directory_iterator(bad_dir()))
-    if (e.path().filename() != "expected.json") present.insert(e.path().filename().string());
+    if (e.path().filename() != "expected.json" && e.path().filename() != "messages.json")
+      present.insert(e.path().filename().string());
   EXPECT_EQ(listed, present);
   EXPECT_GE(present.size(), 40u);
 }
