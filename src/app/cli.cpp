@@ -68,6 +68,9 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     if (e.get_exit_code() == 0) return kExitOk;
     err << "Run 'hexmpc --help' for usage.\n";
     return kExitBadInput;
+  } catch (const std::exception& e) {  // not a parse error: a bug (or std::bad_alloc)
+    err << "hexmpc: internal error: " << e.what() << "\n";
+    return kExitInternal;
   }
   if (!ctx.action) return kExitBadInput;
   try {
