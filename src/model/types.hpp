@@ -5,6 +5,8 @@
 namespace hexmpc {
 
 inline constexpr int kRotorCount = 6;
+/// pi, for every layer (degrees <-> radians, angles of the airframe and the references).
+inline constexpr double kPi = 3.14159265358979323846;
 
 using Vec3 = Eigen::Vector3d;
 using Vec4 = Eigen::Vector4d;
