@@ -86,4 +86,10 @@ struct SolverSettings {
 /// >= 0.
 void validate(const SolverSettings& settings, int decision_dimension);
 
+/// Whether the solver keeps the Newton-GMRES corrections (CgmresSolver::correct): the converged
+/// method, or the residual safeguard on.
+inline bool corrections_enabled(const SolverSettings& settings) {
+  return settings.method == Method::converged || settings.safeguard_corrections > 0;
+}
+
 }  // namespace hexmpc::solver
