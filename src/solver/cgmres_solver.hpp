@@ -12,7 +12,8 @@
 //    NewtonCorrections (newton_corrections.hpp); the StageBlockPreconditioner.
 // CgmresSolver holds one of the two cores, chosen by SolverSettings::shooting at construction,
 // and passes each call to it (one test of the alternative per call). All buffers are allocated
-// in the constructor; update() does not allocate.
+// in the constructor; update() does not allocate. allocated_bytes() sums what each owner reports,
+// and required_bytes() gives the same number from the settings alone.
 #include <cstddef>
 #include <variant>
 #include <vector>
@@ -136,6 +137,19 @@ class CgmresSolver {
   /// Throws std::invalid_argument for single shooting or the wrong length.
   void set_shooting_trajectories(const std::vector<State>& X, const std::vector<State>& Lambda) {
     visit([&](auto& core) { core.shooting().set_trajectories(X, Lambda); });
+  }
+
+  /// The heap bytes the solver's buffers hold, summed from their owners (the core's vectors, the
+  /// GMRES, the preconditioner, the shooting type, the corrections).
+  std::size_t allocated_bytes() const {
+    return visit([](const auto& core) { return core.allocated_bytes(); });
+  }
+  /// allocated_bytes() of a CgmresSolver<Problem> with these settings, for a problem of this
+  /// stage dimension (3 nw) and nw working rotors, without building one.
+  static std::size_t required_bytes(const SolverSettings& settings, int stage_dimension, int working_rotors) {
+    return settings.shooting == Shooting::multiple
+               ? MultipleShooting::required_bytes(settings, stage_dimension, working_rotors)
+               : SingleShooting::required_bytes(settings, stage_dimension, working_rotors);
   }
 
  private:

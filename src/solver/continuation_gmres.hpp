@@ -165,6 +165,33 @@ class ContinuationGmres {
     return nlp_.residual(problem_, dtau_at(t), x, U_, parameters_, F);
   }
 
+  /// The heap bytes of its buffers, each owner's own: U and its companions, the parameters, the
+  /// GMRES, the preconditioner, the shooting type's and the corrections'.
+  std::size_t allocated_bytes() const {
+    const Eigen::Index doubles = U_.size() + U_dot_.size() + U_trial_.size() + U_shifted_.size() + F_.size() +
+                                 F_shifted_.size() + residual_.size();
+    const std::size_t parameters = parameters_.capacity() + parameters_shifted_.capacity();
+    return sizeof(double) * static_cast<std::size_t>(doubles) +
+           sizeof(typename Problem::Parameter) * parameters + gmres_.allocated_bytes() +
+           preconditioner_.allocated_bytes() + nlp_.allocated_bytes() +
+           (corrections_ ? corrections_->allocated_bytes() : 0);
+  }
+  /// The same for ContinuationGmres(problem, settings) with this stage dimension and number of
+  /// working rotors, without building one.
+  static std::size_t required_bytes(const SolverSettings& settings, int stage_dimension, int working_rotors) {
+    const int dimension = settings.N * stage_dimension;
+    const bool preconditioned = settings.preconditioner == Preconditioner::stage_block;
+    const std::size_t points = static_cast<std::size_t>(settings.N) + 1;
+    return sizeof(double) * 7 * static_cast<std::size_t>(dimension) +
+           sizeof(typename Problem::Parameter) * 2 * points +
+           MatrixFreeGmres::required_bytes(dimension, settings.kmax, preconditioned) +
+           StageBlockPreconditioner::required_bytes(preconditioned ? settings.N : 0, working_rotors) +
+           Nlp::required_bytes(settings.N, solver::corrections_enabled(settings)) +
+           (solver::corrections_enabled(settings)
+                ? NewtonCorrections<Problem, Nlp>::required_bytes(dimension, settings)
+                : 0);
+  }
+
  private:
   /// The point the products of (15) difference about.
   struct Prediction {

@@ -2,10 +2,10 @@
 // Matrix-free GMRES (Saad and Schultz, 1986) with a fixed number of iterations and no restart, as
 // C/GMRES uses it (Ohtsuka, 2004): modified Gram-Schmidt Arnoldi, Givens rotations. All storage is
 // allocated in the constructor; solve() does not allocate.
-#include <cmath>
-#include <type_traits>
-
 #include <Eigen/Dense>
+#include <cmath>
+#include <cstddef>
+#include <type_traits>
 
 namespace hexmpc::solver {
 
@@ -34,6 +34,20 @@ class MatrixFreeGmres {
 
   int dimension() const { return n_; }
   int kmax() const { return kmax_; }
+
+  /// The heap bytes its storage holds: the basis V (n x kmax+1), Z = M^-1 V (n x kmax, when
+  /// right_preconditioned), the Hessenberg H (kmax+1 x kmax), the rotations c, s, g, y and w, r0.
+  std::size_t allocated_bytes() const {
+    const Eigen::Index doubles = V_.size() + Z_.size() + H_.size() + c_.size() + s_.size() + g_.size() +
+                                 y_.size() + w_.size() + r0_.size();
+    return sizeof(double) * static_cast<std::size_t>(doubles);
+  }
+  /// The same for MatrixFreeGmres(n, kmax, right_preconditioned), without building one.
+  static std::size_t required_bytes(int n, int kmax, bool right_preconditioned) {
+    const std::size_t rows = n, krylov = kmax;
+    const std::size_t basis = rows * (krylov + 1) + (right_preconditioned ? rows * krylov : 0);
+    return sizeof(double) * (basis + (krylov + 1) * krylov + 4 * krylov + 1 + 2 * rows);
+  }
 
   /// Solves A x = b approximately with kmax iterations from the initial guess x (in/out).
   /// product(v, out) must write out = A v; v and out are Eigen::Ref to length-n vectors.

@@ -167,6 +167,21 @@ class MultipleShootingNlp {
     stale_ = false;
   }
 
+  /// The heap bytes of its buffers: the sweeps' and the rates and trial trajectories.
+  std::size_t allocated_bytes() const {
+    std::size_t states = 0;
+    for (const Trajectory* v :
+         {&dX_, &dLambda_, &X_try_, &Lambda_try_, &defect_X_try_, &defect_Lambda_try_}) {
+      states += v->capacity();
+    }
+    return sweeps_.allocated_bytes() + sizeof(State) * states;
+  }
+  /// The same for MultipleShootingNlp(N, m, corrections), without building one.
+  static std::size_t required_bytes(int N, bool corrections) {
+    const std::size_t points = static_cast<std::size_t>(N) + 1;
+    return ShootingSweeps<Problem>::required_bytes(N, true) + sizeof(State) * points * (corrections ? 6 : 2);
+  }
+
  private:
   /// The step of a difference along a direction of this size: kShootingStep / size, at most 1.
   static double scaled_step(double size) { return size > kShootingStep ? kShootingStep / size : 1.0; }

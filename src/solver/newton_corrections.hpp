@@ -76,6 +76,18 @@ class NewtonCorrections {
     return result;
   }
 
+  /// The heap bytes of its buffers and its GMRES.
+  std::size_t allocated_bytes() const {
+    const Eigen::Index doubles = step_.size() + U_line_.size() + F_line_.size() + minus_F_.size();
+    return sizeof(double) * static_cast<std::size_t>(doubles) + gmres_.allocated_bytes();
+  }
+  /// The same for NewtonCorrections(dimension, settings), without building one.
+  static std::size_t required_bytes(int dimension, const SolverSettings& settings) {
+    return sizeof(double) * 4 * static_cast<std::size_t>(dimension) +
+           MatrixFreeGmres::required_bytes(dimension, settings.correction_kmax,
+                                           settings.preconditioner == Preconditioner::stage_block);
+  }
+
  private:
   /// Armijo on ||F||: U_line = U + a step for a = 1, 1/2, ... 1/1024 until ||F(U_line)|| <
   /// (1 - 1e-4 a) norm; F_line and trial_norm are then those of U_line. False when none falls.

@@ -22,6 +22,7 @@
 // All storage is allocated in the constructor; nothing here allocates afterwards.
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstddef>
 #include <vector>
 
 #include "model/errors.hpp"
@@ -154,6 +155,21 @@ class ShootingSweeps {
     defect_Lambda_.swap(defect_Lambda);
   }
 
+  /// The heap bytes of its trajectories and stage terms.
+  std::size_t allocated_bytes() const {
+    std::size_t states = 0;
+    for (const Trajectory* v : {&xs_, &lambdas_, &X_, &Lambda_, &defect_X_, &defect_Lambda_})
+      states += v->capacity();
+    return sizeof(State) * states + sizeof(typename Problem::StageTerms) * terms_.capacity();
+  }
+  /// The same for ShootingSweeps(N, m, multiple), without building one: x_i and lambda_i on the
+  /// N + 1 grid points and N stage terms, with multiple shooting X, Lambda and their defects.
+  static std::size_t required_bytes(int N, bool multiple) {
+    const std::size_t points = static_cast<std::size_t>(N) + 1;
+    return sizeof(State) * points * (multiple ? 6 : 2) +
+           sizeof(typename Problem::StageTerms) * static_cast<std::size_t>(N);
+  }
+
   const Trajectory& xs() const { return xs_; }
   const Trajectory& lambdas() const { return lambdas_; }
   const Trajectory& X() const { return X_; }
@@ -164,8 +180,9 @@ class ShootingSweeps {
  private:
   // (12a) from x, each step less carry F_X,i. The thrusts of every stage on six rotors first:
   // the sweeps then read them well after they were written.
-  EIGEN_DONT_INLINE bool forward_sweep(const Problem& problem, double dtau, const State& x, const Eigen::VectorXd& U,
-                                       const std::vector<Parameter>& p, double carry) {
+  EIGEN_DONT_INLINE bool forward_sweep(const Problem& problem, double dtau, const State& x,
+                                       const Eigen::VectorXd& U, const std::vector<Parameter>& p,
+                                       double carry) {
     for (int i = 0; i < N_; ++i) problem.stage_thrusts(U.segment(i * m_, m_), terms_[i]);
     bool ok = true;
     xs_[0] = x;

@@ -100,6 +100,12 @@ class SingleShootingNlp {
     throw std::invalid_argument("set_shooting_trajectories needs shooting = multiple and N + 1 states each");
   }
 
+  /// The heap bytes of its buffers (the sweeps').
+  std::size_t allocated_bytes() const { return sweeps_.allocated_bytes(); }
+  static std::size_t required_bytes(int N, bool /*corrections*/) {
+    return ShootingSweeps<Problem>::required_bytes(N, false);
+  }
+
  private:
   ShootingSweeps<Problem> sweeps_;
 };

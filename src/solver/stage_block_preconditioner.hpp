@@ -5,6 +5,7 @@
 // (Problem::rotor_jacobian), so M is stored and inverted as N nw 3x3 blocks in closed form
 // (cofactors), with no dense factorisation. All storage is allocated in the constructor.
 #include <Eigen/Dense>
+#include <cstddef>
 
 #include "model/types.hpp"
 
@@ -15,6 +16,17 @@ class StageBlockPreconditioner {
   /// N stages of nw working rotors (dim U = 3 N nw).
   StageBlockPreconditioner(int N, int nw) : N_(N), nw_(nw), m_(3 * nw) {
     for (auto& k : inverse_) k.resize(N * nw);
+  }
+
+  /// The heap bytes of the nine arrays of inverse rotor-block entries (9 N nw doubles).
+  std::size_t allocated_bytes() const {
+    std::size_t doubles = 0;
+    for (const auto& entries : inverse_) doubles += static_cast<std::size_t>(entries.size());
+    return sizeof(double) * doubles;
+  }
+  /// The same for StageBlockPreconditioner(N, nw), without building one.
+  static std::size_t required_bytes(int N, int nw) {
+    return sizeof(double) * 9 * static_cast<std::size_t>(N) * static_cast<std::size_t>(nw);
   }
 
   /// Forms M^-1 at the decision U: every rotor block inverted in closed form.
