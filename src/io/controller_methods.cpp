@@ -1,11 +1,13 @@
 #include "io/controller_methods.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
 
 #include "io/errors.hpp"
 #include "model/errors.hpp"
+#include "ocp/decision_layout.hpp"
 #include "sim/cgmres_controller.hpp"
 #include "sim/open_loop.hpp"
 #include "sim/registry.hpp"
@@ -40,38 +42,31 @@ std::unique_ptr<sim::Controller> make_open_loop(const ControllerSpec& spec) {
 
 sim::TraceSchema cgmres_columns(const ControllerSpec& spec) {
   const CgmresSection& cgmres = spec.settings.cgmres;
-  const std::string_view dummy_unit =
-      sim::BoundPolicies::dispatch(cgmres.bounds, [](auto entry) { return decltype(entry)::Type::dummy_unit; });
+  const std::string_view dummy_unit = sim::BoundPolicies::dispatch(
+      cgmres.bounds, [](auto entry) { return decltype(entry)::Type::dummy_unit; });
   return sim::cgmres_trace_columns(cgmres.solver, dummy_unit);
 }
 
-// The horizon's reference parameters (ocp::StageReference) per stage, with room to spare.
-constexpr double kStageReferenceBytes = 256.0;
-
+// The owners size the memory: the controller object, the solver's buffers
+// (solver::CgmresSolver::required_bytes, which tests/solver/test_solver_memory.cpp checks against
+// the bytes its construction really allocates) and the controller's per-update record of times.
 double cgmres_memory(const ControllerSpec& spec) {
-  const solver::SolverSettings& solver = spec.settings.cgmres.solver;
-  const double nw = spec.rotors.working_count();
-  const double N = solver.N, kmax = solver.kmax;
-  const double m = 3.0 * nw;   // stage dimension ([u, u', mu] or [u, nu_lo, nu_hi] of the working rotors)
-  const double dim = N * m;    // dim U
-  double doubles = 0.0;
-  doubles += dim * (kmax + 1.0);          // the Krylov basis V of GMRES
-  doubles += (kmax + 1.0) * kmax;         // its Hessenberg matrix H
-  doubles += 4.0 * kmax + 1.0;            // Givens rotations, g, y
-  doubles += 9.0 * dim;                   // U, U_dot, U_trial, U_shifted, F, F_shifted, r0; GMRES w and r0
-  doubles += 2.0 * 13.0 * (N + 1.0);      // predicted states and costates on the horizon
-  doubles += (6.0 + 13.0 + 7.0) * N;      // per stage: thrusts, state-cost gradient, kinematics
-  if (solver.preconditioner == solver::Preconditioner::stage_block) {
-    doubles += dim * kmax;                // the preconditioned basis Z = M^-1 V of GMRES
-    doubles += 9.0 * N * nw;              // the inverse 3x3 rotor blocks of M
-  }
-  if (solver::corrections_enabled(solver)) {
-    const double kc = solver.correction_kmax;  // the Newton-GMRES corrections' own GMRES and buffers
-    doubles += dim * (kc + 1.0) + (kc + 1.0) * kc + 4.0 * kc + 1.0 + 6.0 * dim;
-    if (solver.preconditioner == solver::Preconditioner::stage_block) doubles += dim * kc;
-  }
-  doubles += static_cast<double>(spec.updates);  // update_us: one time per update, reserved up front
-  return doubles * kDoubleBytes + 2.0 * (N + 1.0) * kStageReferenceBytes;
+  const CgmresSection& cgmres = spec.settings.cgmres;
+  const ocp::DecisionLayout layout(spec.rotors);
+  const std::size_t solver_bytes = sim::BoundPolicies::dispatch(cgmres.bounds, [&](auto bound_entry) {
+    using Bounds = typename decltype(bound_entry)::Type;
+    return sim::AttitudeModels::dispatch(cgmres.model, [&](auto model_entry) {
+      using Model = typename decltype(model_entry)::Type;
+      using Problem = ocp::Problem<Model, Bounds>;
+      // The controller object (its problem and the solver's fixed-size parts) and the solver's buffers.
+      return sizeof(sim::CgmresController<Model, Bounds>) +
+             solver::CgmresSolver<Problem>::required_bytes(cgmres.solver, layout.stage_dimension(),
+                                                           layout.working_count());
+    });
+  });
+  const double update_times =
+      kDoubleBytes * static_cast<double>(std::max(0L, spec.updates));  // reserved up front
+  return static_cast<double>(solver_bytes) + update_times;
 }
 
 std::string cgmres_size_figures(const ControllerSpec& spec) {
@@ -88,11 +83,13 @@ std::unique_ptr<sim::Controller> make_cgmres(const ControllerSpec& spec) {
     return sim::BoundPolicies::dispatch(cgmres.bounds, [&](auto bound_entry) {
       using Bounds = typename decltype(bound_entry)::Type;
       const Bounds bounds(cgmres.bound_settings);
-      return sim::AttitudeModels::dispatch(cgmres.model, [&](auto model_entry) -> std::unique_ptr<sim::Controller> {
-        using Model = typename decltype(model_entry)::Type;
-        return std::make_unique<sim::CgmresController<Model, Bounds>>(
-            airframe, spec.rotors, spec.weights, spec.references, cgmres.solver, spec.updates, bounds, cgmres.model_settings);
-      });
+      return sim::AttitudeModels::dispatch(cgmres.model,
+                                           [&](auto model_entry) -> std::unique_ptr<sim::Controller> {
+                                             using Model = typename decltype(model_entry)::Type;
+                                             return std::make_unique<sim::CgmresController<Model, Bounds>>(
+                                                 airframe, spec.rotors, spec.weights, spec.references,
+                                                 cgmres.solver, spec.updates, bounds, cgmres.model_settings);
+                                           });
     });
   } catch (const ParameterError& e) {
     throw InputError(spec.source, spec.path, std::string(e.field()) + ": " + e.what());
@@ -126,7 +123,8 @@ std::unique_ptr<sim::Controller> build_controller(const ControllerPlan& plan) {
   if (!plan.switch_time) return nominal;
   // The controller switched to starts as at t = 0 (Algorithm 1, step 1), its horizon (16)
   // growing from zero at controller_switch.alpha.
-  return std::make_unique<sim::SwitchingController>(std::move(nominal), make(plan.primary), *plan.switch_time);
+  return std::make_unique<sim::SwitchingController>(std::move(nominal), make(plan.primary),
+                                                    *plan.switch_time);
 }
 
 sim::TraceSchema controller_trace_columns(const ControllerPlan& plan) {
@@ -137,7 +135,9 @@ sim::TraceSchema controller_trace_columns(const ControllerPlan& plan) {
 }
 
 double controller_memory_bytes(const ControllerPlan& plan) {
-  const auto bytes = [](const ControllerSpec& spec) { return controller_method(spec.type).memory_bytes(spec); };
+  const auto bytes = [](const ControllerSpec& spec) {
+    return controller_method(spec.type).memory_bytes(spec);
+  };
   if (!plan.nominal) return bytes(plan.primary);
   if (!plan.switch_time) return bytes(*plan.nominal);  // NO: the nominal controller alone
   return bytes(*plan.nominal) + bytes(plan.primary);   // both controllers of a switch exist for the whole run

@@ -15,12 +15,15 @@
 // AddressSanitizer (which owns malloc) the replacement is left out and those checks are skipped.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdlib>
 #include <new>
 #include <optional>
 #include <vector>
 
+#include "io/controller_factory.hpp"
+#include "io/scenario.hpp"
 #include "model/euler_model.hpp"
 #include "model/quaternion_model.hpp"
 #include "ocp/bound_formulations.hpp"
@@ -254,3 +257,80 @@ TYPED_TEST(SolverMemory, TheVariantsDifferByTheirOwnersBuffers) {
 
 }  // namespace
 }  // namespace hexmpc::solver
+
+// The whole controller, as the resource limits see it: io::controller_memory_bytes of a plan (the
+// method table's figure, from the specification alone) against the bytes io::build_controller
+// really allocates and keeps, for every C/GMRES variant of a scenario and for the Sec. 5 switch.
+// The estimate leaves out only the controller's small bookkeeping: its name, the trace schema's
+// strings and the vector holding them (measured: under 4 KiB), which is the stated margin.
+namespace hexmpc::io {
+namespace {
+
+constexpr std::size_t kBookkeepingMargin = 4096;
+
+nlohmann::json case1_controller(const char* model, const char* bounds, const char* shooting,
+                                const char* method, int safeguard, const char* preconditioner) {
+  return {{"failure", {{"case", 1}}},
+          {"simulation", {{"duration", 1.0}}},
+          {"controller",
+           {{"type", "cgmres"},
+            {"model", model},
+            {"bounds", bounds},
+            {"shooting", shooting},
+            {"method", method},
+            {"safeguard_corrections", safeguard},
+            {"preconditioner", preconditioner},
+            {"N", 20}}}};
+}
+
+std::size_t bytes_built(const ControllerPlan& plan) {
+  g_counter.arm();
+  std::unique_ptr<sim::Controller> controller = build_controller(plan);
+  g_counter.armed = false;
+  EXPECT_FALSE(g_counter.overflow);
+  return g_counter.live_bytes;
+}
+
+TEST(ControllerMemory, TheMethodTableEstimatesWhatBuildingAllocates) {
+  if (!HEXMPC_COUNT_MALLOC) GTEST_SKIP() << "malloc is AddressSanitizer's in this build";
+  int variants = 0;
+  double largest_gap = 0.0;
+  for (const char* model : {"quaternion", "euler"}) {
+    for (const char* bounds : {"dummy", "fischer_burmeister"}) {
+      for (const char* shooting : {"single", "multiple"}) {
+        for (const auto& [method, safeguard] :
+             {std::pair{"continuation", 0}, {"continuation", 2}, {"converged", 0}}) {
+          for (const char* preconditioner : {"none", "stage_block"}) {
+            const auto doc = case1_controller(model, bounds, shooting, method, safeguard, preconditioner);
+            const Scenario s = parse_scenario(doc, "memory.json", ".");
+            const ControllerPlan plan = plan_controllers(s, {});
+            const double estimate = controller_memory_bytes(plan);
+            const std::size_t built = bytes_built(plan);
+            EXPECT_GE(static_cast<double>(built), estimate) << doc.dump();
+            EXPECT_LE(static_cast<double>(built), estimate + kBookkeepingMargin) << doc.dump();
+            largest_gap = std::max(largest_gap, static_cast<double>(built) - estimate);
+            ++variants;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(variants, 48);
+  ::testing::Test::RecordProperty("largest_unestimated_bytes", std::to_string(largest_gap));
+}
+
+TEST(ControllerMemory, BothControllersOfASwitchAreCounted) {
+  if (!HEXMPC_COUNT_MALLOC) GTEST_SKIP() << "malloc is AddressSanitizer's in this build";
+  // Sec. 5 FTO: the six-rotor nominal controller, then the one designed for rotor 6 stopped.
+  const Scenario s = load_scenario(std::filesystem::path(HEXMPC_SOURCE_DIR) / "configs/experiment/fto.json");
+  const ControllerPlan plan = plan_controllers(s, {});
+  ASSERT_TRUE(plan.nominal && plan.switch_time);
+  const double estimate = controller_memory_bytes(plan);
+  const std::size_t built = bytes_built(plan);
+  EXPECT_GE(static_cast<double>(built), estimate);
+  EXPECT_LE(static_cast<double>(built), estimate + 2 * kBookkeepingMargin);
+  ::testing::Test::RecordProperty("unestimated_bytes", std::to_string(static_cast<double>(built) - estimate));
+}
+
+}  // namespace
+}  // namespace hexmpc::io
