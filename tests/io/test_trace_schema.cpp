@@ -31,10 +31,13 @@ std::vector<std::string> split(const std::string& line) {
 // Every optional column at once: the sensors' reading, a disturbance, multiple shooting, the
 // residual safeguard's two, the prediction diagnostics and the switch's (Sec. 5 FTO).
 const std::vector<std::string> kEveryColumn = {
-    "/simulation/duration=0.3",       "/simulation/recovery/window=0.1",
-    "/failure/time=0.1",              "/controller_switch/delay=0.05",
+    "/simulation/duration=0.3",
+    "/simulation/recovery/window=0.1",
+    "/failure/time=0.1",
+    "/controller_switch/delay=0.05",
     "/plant/disturbance={\"force\": [0.1, 0, 0], \"torque_noise_std\": 0.001}",
-    "/controller/shooting=multiple",  "/controller/safeguard_corrections=2",
+    "/controller/shooting=multiple",
+    "/controller/safeguard_corrections=2",
     "/controller/prediction_diagnostics=true"};
 
 TEST(TraceSchema, TheEstimateCountsEveryColumnTheRunWritesAndBoundsItsBytes) {
@@ -51,10 +54,11 @@ TEST(TraceSchema, TheEstimateCountsEveryColumnTheRunWritesAndBoundsItsBytes) {
   const io::ResourceEstimate e = io::estimate_run(s, true);
   EXPECT_EQ(e.trace_columns, static_cast<double>(header.size()));
   // The names too, in order, from the specification alone (nothing built).
-  const auto planned = sim::column_names(io::trace_schema(io::plan_controllers(s, {}), s.simulation, s.plant));
+  const auto planned =
+      sim::column_names(io::trace_schema(io::plan_controllers(s, {}), s.simulation, s.plant));
   EXPECT_EQ(planned, header);
-  for (const char* c : {"x_meas", "dist_tz", "newton_steps", "corrected_opt_error", "shooting_defect", "horizon_T",
-                        "pred_q_norm_min", "controller"}) {
+  for (const char* c : {"x_meas", "dist_tz", "newton_steps", "corrected_opt_error", "shooting_defect",
+                        "horizon_T", "pred_q_norm_min", "controller"}) {
     EXPECT_NE(std::find(header.begin(), header.end(), c), header.end()) << c;
   }
   // The size: 21 bytes per value errs high (kTraceBytesPerValue); within 1.5x of the real trace.
@@ -67,7 +71,8 @@ TEST(TraceSchema, EveryColumnHasOneNameAUnitEntryAndAKnownProducer) {
   const auto dir = scratch_dir();
   const io::Scenario s = io::load_scenario(source_path("configs/experiment/fto.json"), kEveryColumn);
   const sim::TraceSchema schema = io::trace_schema(io::plan_controllers(s, {}), s.simulation, s.plant);
-  const std::set<std::string> producers{"clock", "plant", "actuators", "controller", "sensors", "disturbances"};
+  const std::set<std::string> producers{"clock",      "plant",   "actuators",
+                                        "controller", "sensors", "disturbances"};
   std::set<std::string> names;
   for (const auto& c : schema) {
     EXPECT_TRUE(names.insert(c.name).second) << "twice: " << c.name;
@@ -129,7 +134,8 @@ std::string render_trace_columns_doc() {
      << "| column | unit | producer | present |\n|---|---|---|---|\n";
   for (const auto& p : producers) {
     for (const auto& c : p.columns) {
-      md << "| `" << c.name << "` | " << (c.unit.empty() ? "" : c.unit) << " | " << c.source << " | " << p.when << " |\n";
+      md << "| `" << c.name << "` | " << (c.unit.empty() ? "" : c.unit) << " | " << c.source << " | "
+         << p.when << " |\n";
     }
   }
   return md.str();
@@ -141,8 +147,9 @@ TEST(TraceSchema, TheCommittedColumnTableIsTheSchemas) {
   if (const char* update = std::getenv("HEXMPC_UPDATE_DOCS"); update && std::string(update) == "1") {
     write_file(file, fresh);
   }
-  EXPECT_EQ(read_file(file), fresh) << "docs/trace_columns.md is stale: regenerate it with HEXMPC_UPDATE_DOCS=1 "
-                                       "./build/hexmpc_tests --gtest_filter=TraceSchema.TheCommittedColumnTableIsTheSchemas";
+  EXPECT_EQ(read_file(file), fresh)
+      << "docs/trace_columns.md is stale: regenerate it with HEXMPC_UPDATE_DOCS=1 "
+         "./build/hexmpc_tests --gtest_filter=TraceSchema.TheCommittedColumnTableIsTheSchemas";
 }
 
 }  // namespace

@@ -23,8 +23,12 @@ def test_every_column_has_a_unit_and_a_producer_as_documented(short_case1):
     assert r.units["u1_cmd"] == "N" and r.sources["u1_cmd"] == "controller"
     assert r.units["update_us"] == "us"
     documented = doc_table()
+    fb = r.summary["controller"]["bounds"] == "fischer_burmeister"
     for c in r.columns:
-        assert documented[c] == (r.units[c], r.sources[c]), c
+        unit, source = documented[c]
+        if c.endswith("_dummy") and fb:
+            unit = "1/N"  # nu_lo of the Fischer-Burmeister bounds, as the table's note says
+        assert (unit, source) == (r.units[c], r.sources[c]), c
 
 
 def test_no_trace_no_units(short_case1):
