@@ -4,12 +4,12 @@
 // and advances U to t + dt from the measured state (steps 3-4). Only update() is timed.
 #include <algorithm>
 #include <array>
-#include <limits>
 #include <chrono>
 #include <cmath>
-#include <string>
+#include <limits>
 #include <memory>
 #include <sstream>
+#include <string>
 #include <vector>
 
 #include "ocp/problem.hpp"
@@ -75,7 +75,8 @@ class CgmresController final : public CgmresControllerBase {
                    const solver::SolverSettings& settings, long expected_updates,
                    const Bounds& bounds = Bounds(), const model::ModelSettings& model_settings = {})
       : CgmresControllerBase(settings, Bounds::dummy_unit),
-        problem_(Model(airframe, model_settings), ocp::ThrustBounds(airframe), failure, weights, references, bounds),
+        problem_(Model(airframe, model_settings), ocp::ThrustBounds(airframe), failure, weights, references,
+                 bounds),
         solver_(problem_, settings) {
     report_.model = std::string(Model::name);
     report_.bounds = std::string(Bounds::name);
@@ -87,91 +88,23 @@ class CgmresController final : public CgmresControllerBase {
 
   std::string name() const override { return "cgmres-" + std::string(Model::name); }
 
+  /// Algorithm 1 at the sample t: the start-up solve of (17) at the first (step 1), u(t) = u_0(t)
+  /// (step 2), and U advanced to t + dt from the measured state (steps 3-4).
   ControlOutput control(double t, const State& measured) override {
     const typename Model::State x = Model::from_plant_state(measured);
     ControlOutput out;
-    if constexpr (detail::singular_at_pitch90<Model>::value) {
-      if (std::abs(std::cos(x[Model::kAttitude + 1])) < std::abs(std::cos(closest_pitch_))) {
-        closest_pitch_ = x[Model::kAttitude + 1];
-        closest_pitch_t_ = t;
-      }
-    }
-    if (!started_) {
-      started_ = true;
-      report_.initial = solver_.initialize(t, x);
-      if (report_.initial.status != solver::UpdateStatus::ok) {
-        return fail(out, t, report_.initial.status, "the start-up solve of (17) failed: " +
-                                                        std::string(solver::to_string(report_.initial.status)));
-      }
-    }
+    track_closest_pitch(t, x);
+    if (!started_ && !start(t, x, out)) return out;
     const auto t0 = std::chrono::steady_clock::now();
-    const solver::SolverSettings& settings = solver_.settings();
-    if (settings.method == solver::Method::converged) {
-      // The converged reference: F(U, x(t), t) = 0 to the tolerance first, and its u_0 at once.
-      const solver::CorrectionResult c = solver_.correct(t, x, settings.solve_max_iterations, settings.solve_tolerance);
-      report_.corrections.add(t, c);
-      last_newton_steps_ = c.steps;
-      last_corrected_opt_error_ = c.final_norm;
-      if (!std::isfinite(c.final_norm)) {
-        return fail(out, t, solver::UpdateStatus::non_finite,
-                    "converged reference at t = " + std::to_string(t) + ": ||F|| is not finite after " +
-                        std::to_string(c.steps) + " Newton steps");
-      }
-    }
+    if (solver_.settings().method == solver::Method::converged && !converge(t, x, out)) return out;
     out.thrusts = solver_.control();  // u(t) = u_0(t), step 2
     last_dummy_ = solver_.dummy_inputs();
     if (report_.settings.prediction_diagnostics) record_prediction(t, x);
     const solver::UpdateResult r = solver_.update(t, x);  // U(t + dt), steps 3-4
-    last_update_us_ = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
-    if (settings.method == solver::Method::continuation) {
-      last_newton_steps_ = r.safeguard_fired ? r.correction.steps : 0;
-      last_corrected_opt_error_ = r.safeguard_fired ? r.correction.final_norm : r.optimality_error;
-      if (r.safeguard_fired) report_.corrections.add(t, r.correction);
-    }
-    if (r.step_limited) ++report_.step_limited;
-    if (r.restarted) {
-      if (report_.restarts++ == 0) report_.first_restart_t = t;
-      report_.last_restart_t = t;
-    }
-    report_.update_us.push_back(last_update_us_);
-    ++report_.updates;
-    last_opt_error_ = r.optimality_error;
-    if (multiple_shooting_) {
-      last_defect_norm_ = r.defect_norm;
-      if (r.defect_norm > report_.max_defect_norm || !std::isfinite(r.defect_norm)) {
-        report_.max_defect_norm = r.defect_norm;
-        report_.max_defect_norm_t = t;
-      }
-    }
-    if (r.optimality_error > report_.max_optimality_error || !std::isfinite(r.optimality_error)) {
-      report_.max_optimality_error = r.optimality_error;
-      report_.max_optimality_error_t = t;
-    }
-    if (r.status != solver::UpdateStatus::ok) {
-      std::ostringstream os;
-      os << "C/GMRES update at t = " << t << ": " << solver::to_string(r.status);
-      if (r.status == solver::UpdateStatus::non_finite) {
-        os << " in " << solver::to_string(r.non_finite);
-        if (r.non_finite_stage >= 0) os << " at horizon stage " << r.non_finite_stage;
-      }
-      if (r.status == solver::UpdateStatus::residual_limit) {
-        os << " (||F|| = " << r.optimality_error << " > residual_limit " << solver_.settings().residual_limit << ")";
-      }
-      if constexpr (detail::singular_at_pitch90<Model>::value) {
-        // Name the cause when the Euler-angle prediction ran into gimbal lock.
-        const auto [pitch, stage] = closest_predicted_pitch(t, x);
-        const double limit = std::sin(kEulerSingularMarginDeg * kPi / 180.0);
-        if (std::abs(std::cos(pitch)) < limit || std::abs(std::cos(closest_pitch_)) < limit) {
-          os << "; near the singularity of W(eta) (B.14) at pitch +-90 deg: the measured pitch reached "
-             << closest_pitch_ * 180.0 / kPi << " deg at t = " << closest_pitch_t_
-             << " s, the last prediction " << pitch * 180.0 / kPi << " deg at horizon stage " << stage
-             << " (1/cos(pitch) up to " << 1.0 / std::min(std::abs(std::cos(pitch)), std::abs(std::cos(closest_pitch_)))
-             << ")";
-          return fail(out, t, solver::UpdateStatus::model_singular, os.str());
-        }
-      }
-      return fail(out, t, r.status, os.str());
-    }
+    last_update_us_ =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    record_update(t, r);
+    if (r.status != solver::UpdateStatus::ok) return fail_update(out, t, x, r);
     return out;
   }
 
@@ -181,8 +114,6 @@ class CgmresController final : public CgmresControllerBase {
   static constexpr double kEulerSingularMarginDeg = 5.0;
 
  private:
-  static constexpr double kPi = 3.14159265358979323846;
-
   /// Visits x_0 = x0 and the states x_1..x_N predicted by (12a) from it with the current U (the
   /// single-shooting prediction, whatever the solver's shooting), as visit(i, x_i); stops early,
   /// returning the stage, where the model reports a singular state (else -1). Outside the timed
@@ -235,8 +166,100 @@ class CgmresController final : public CgmresControllerBase {
     }
   }
 
+  /// Euler model: the measured pitch nearest +-90 degrees so far, for the failure message.
+  void track_closest_pitch(double t, const typename Model::State& x) {
+    if constexpr (detail::singular_at_pitch90<Model>::value) {
+      if (std::abs(std::cos(x[Model::kAttitude + 1])) < std::abs(std::cos(closest_pitch_))) {
+        closest_pitch_ = x[Model::kAttitude + 1];
+        closest_pitch_t_ = t;
+      }
+    }
+  }
+
+  /// Step 1: the Newton solve of (17) at the first sample. False (and `out` failed) when it fails.
+  bool start(double t, const typename Model::State& x, ControlOutput& out) {
+    started_ = true;
+    report_.initial = solver_.initialize(t, x);
+    if (report_.initial.status == solver::UpdateStatus::ok) return true;
+    fail(out, t, report_.initial.status,
+         "the start-up solve of (17) failed: " + std::string(solver::to_string(report_.initial.status)));
+    return false;
+  }
+
+  /// The converged reference: F(U, x(t), t) = 0 to the tolerance first, and its u_0 at once.
+  bool converge(double t, const typename Model::State& x, ControlOutput& out) {
+    const solver::SolverSettings& settings = solver_.settings();
+    const solver::CorrectionResult c =
+        solver_.correct(t, x, settings.solve_max_iterations, settings.solve_tolerance);
+    report_.corrections.add(t, c);
+    last_newton_steps_ = c.steps;
+    last_corrected_opt_error_ = c.final_norm;
+    if (std::isfinite(c.final_norm)) return true;
+    fail(out, t, solver::UpdateStatus::non_finite,
+         "converged reference at t = " + std::to_string(t) + ": ||F|| is not finite after " +
+             std::to_string(c.steps) + " Newton steps");
+    return false;
+  }
+
+  /// The update's figures into the per-sample columns and the run's report.
+  void record_update(double t, const solver::UpdateResult& r) {
+    if (solver_.settings().method == solver::Method::continuation) {
+      last_newton_steps_ = r.safeguard_fired ? r.correction.steps : 0;
+      last_corrected_opt_error_ = r.safeguard_fired ? r.correction.final_norm : r.optimality_error;
+      if (r.safeguard_fired) report_.corrections.add(t, r.correction);
+    }
+    if (r.step_limited) ++report_.step_limited;
+    if (r.restarted) {
+      if (report_.restarts++ == 0) report_.first_restart_t = t;
+      report_.last_restart_t = t;
+    }
+    report_.update_us.push_back(last_update_us_);
+    ++report_.updates;
+    last_opt_error_ = r.optimality_error;
+    if (multiple_shooting_) {
+      last_defect_norm_ = r.defect_norm;
+      if (r.defect_norm > report_.max_defect_norm || !std::isfinite(r.defect_norm)) {
+        report_.max_defect_norm = r.defect_norm;
+        report_.max_defect_norm_t = t;
+      }
+    }
+    if (r.optimality_error > report_.max_optimality_error || !std::isfinite(r.optimality_error)) {
+      report_.max_optimality_error = r.optimality_error;
+      report_.max_optimality_error_t = t;
+    }
+  }
+
+  /// A failed update's status and message: where it went non-finite, or the residual limit; for
+  /// the Euler model near +-90 degrees of pitch, the singularity of (B.14) named as the cause.
+  ControlOutput& fail_update(ControlOutput& out, double t, const typename Model::State& x,
+                             const solver::UpdateResult& r) {
+    std::ostringstream os;
+    os << "C/GMRES update at t = " << t << ": " << solver::to_string(r.status);
+    if (r.status == solver::UpdateStatus::non_finite) {
+      os << " in " << solver::to_string(r.non_finite);
+      if (r.non_finite_stage >= 0) os << " at horizon stage " << r.non_finite_stage;
+    }
+    if (r.status == solver::UpdateStatus::residual_limit) {
+      os << " (||F|| = " << r.optimality_error << " > residual_limit " << solver_.settings().residual_limit
+         << ")";
+    }
+    if constexpr (detail::singular_at_pitch90<Model>::value) {
+      const auto [pitch, stage] = closest_predicted_pitch(t, x);
+      const double limit = std::sin(kEulerSingularMarginDeg * kPi / 180.0);
+      if (std::abs(std::cos(pitch)) < limit || std::abs(std::cos(closest_pitch_)) < limit) {
+        os << "; near the singularity of W(eta) (B.14) at pitch +-90 deg: the measured pitch reached "
+           << closest_pitch_ * 180.0 / kPi << " deg at t = " << closest_pitch_t_ << " s, the last prediction "
+           << pitch * 180.0 / kPi << " deg at horizon stage " << stage << " (1/cos(pitch) up to "
+           << 1.0 / std::min(std::abs(std::cos(pitch)), std::abs(std::cos(closest_pitch_))) << ")";
+        return fail(out, t, solver::UpdateStatus::model_singular, os.str());
+      }
+    }
+    return fail(out, t, r.status, os.str());
+  }
+
   ControlOutput& fail(ControlOutput& out, double, solver::UpdateStatus s, const std::string& message) {
-    out.status = s == solver::UpdateStatus::model_singular ? ControllerStatus::singular : ControllerStatus::diverged;
+    out.status =
+        s == solver::UpdateStatus::model_singular ? ControllerStatus::singular : ControllerStatus::diverged;
     out.message = message;
     return out;
   }
