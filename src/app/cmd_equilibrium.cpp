@@ -16,8 +16,6 @@
 namespace hexmpc::app {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 struct Options {
   io::EquilibriumRequest request;
   std::string stopped;
@@ -32,8 +30,9 @@ void print_table(std::ostream& os, const equilibrium::Result& r, const model::Ro
   os << "Dynamic equilibrium (Appendix B)\n";
   os << "  stopped rotors    " << f.describe();
   if (pc) os << " (paper case " << pc << ")";
-  os << "\n  drag              " << (s.drag == equilibrium::DragForm::yaw_rate_w3 ? "-gamma w3 (Eq. 8)"
-                                                                                   : "-gamma psi_dot (B.16 as printed)")
+  os << "\n  drag              "
+     << (s.drag == equilibrium::DragForm::yaw_rate_w3 ? "-gamma w3 (Eq. 8)"
+                                                      : "-gamma psi_dot (B.16 as printed)")
      << "\n  thrust bounds     " << a.u_min() << " .. " << a.u_max() << " N (u_max: " << u_max_source
      << "), u_mean " << r.u_mean << " N\n";
   os << "  status            " << equilibrium::to_string(r.status) << "\n";
@@ -43,28 +42,34 @@ void print_table(std::ostream& os, const equilibrium::Result& r, const model::Ro
     return;
   }
   os << std::setprecision(6) << std::fixed;
-  os << "  roll phi          " << std::setw(12) << deg(r.phi) << " deg  " << std::setw(12) << r.phi << " rad\n";
-  os << "  pitch theta       " << std::setw(12) << deg(r.theta) << " deg  " << std::setw(12) << r.theta << " rad\n";
-  os << "  tilt              " << std::setw(12) << deg(r.tilt) << " deg  " << std::setw(12) << r.tilt << " rad\n";
+  os << "  roll phi          " << std::setw(12) << deg(r.phi) << " deg  " << std::setw(12) << r.phi
+     << " rad\n";
+  os << "  pitch theta       " << std::setw(12) << deg(r.theta) << " deg  " << std::setw(12) << r.theta
+     << " rad\n";
+  os << "  tilt              " << std::setw(12) << deg(r.tilt) << " deg  " << std::setw(12) << r.tilt
+     << " rad\n";
   os << "  psi_dot           " << std::setw(12) << r.psi_dot << " rad/s\n";
-  os << "  body rates (B.15) " << std::setw(12) << r.body_rates[0] << " " << std::setw(12) << r.body_rates[1] << " "
-     << std::setw(12) << r.body_rates[2] << " rad/s\n";
+  os << "  body rates (B.15) " << std::setw(12) << r.body_rates[0] << " " << std::setw(12) << r.body_rates[1]
+     << " " << std::setw(12) << r.body_rates[2] << " rad/s\n";
   os << "  w3bar (Eq. 22)    " << std::setw(12) << r.w3bar << " rad/s\n";
   os << "  thrusts [N]\n";
   for (int i = 1; i <= kRotorCount; ++i) {
     os << "    rotor " << i << "         ";
-    if (f.is_stopped(i)) os << std::setw(12) << "stopped" << "\n";
-    else os << std::setw(12) << r.thrusts[i - 1] << "\n";
+    if (f.is_stopped(i))
+      os << std::setw(12) << "stopped"
+         << "\n";
+    else
+      os << std::setw(12) << r.thrusts[i - 1] << "\n";
   }
   os << "  J_de (B.18)       " << std::setw(12) << r.j_de << " N\n";
   os << std::scientific << std::setprecision(3);
-  os << "  residual (B.16)   " << std::setw(12) << r.residual_b16[0] << " " << std::setw(12) << r.residual_b16[1]
-     << " " << std::setw(12) << r.residual_b16[2] << " N m\n";
+  os << "  residual (B.16)   " << std::setw(12) << r.residual_b16[0] << " " << std::setw(12)
+     << r.residual_b16[1] << " " << std::setw(12) << r.residual_b16[2] << " N m\n";
   os << "  residual (B.17)   " << std::setw(12) << r.residual_b17 << " N\n";
   os << std::defaultfloat << std::setprecision(6);
   if (r.status == equilibrium::Status::found) {
-    os << "  starts converged  " << r.starts_converged << " of " << r.starts_run << ", " << r.local_minima.size()
-       << " distinct local minima\n";
+    os << "  starts converged  " << r.starts_converged << " of " << r.starts_run << ", "
+       << r.local_minima.size() << " distinct local minima\n";
     os << "  local minima        J_de [N]   phi [deg] theta [deg] psi_dot [rad/s] w3bar [rad/s] starts\n"
        << std::fixed;
     for (const auto& m : r.local_minima) {
@@ -109,7 +114,8 @@ void add_equilibrium_command(CLI::App& app, CommandContext& ctx) {
                           "--case", [opts](const int& c) { opts->request.failure_case = c; },
                           "Paper failure case 1..7 (Sec. 2.2); 0 = all six rotors work")
                        ->check(CLI::Range(0, 7));
-  auto* stopped_opt = sub->add_option("--stopped", opts->stopped, "Stopped rotors, e.g. 1,6 ('none' for six)");
+  auto* stopped_opt =
+      sub->add_option("--stopped", opts->stopped, "Stopped rotors, e.g. 1,6 ('none' for six)");
   case_opt->excludes(stopped_opt);
   sub->add_option("--airframe", opts->request.airframe_file,
                   "JSON object with airframe fields (mass, gravity, arm_length, rotor_coefficient, "
@@ -118,7 +124,8 @@ void add_equilibrium_command(CLI::App& app, CommandContext& ctx) {
   sub->add_option_function<double>(
       "--u-max", [opts](const double& v) { opts->request.u_max = v; },
       "Upper thrust bound [N]; default 12 for cases 4-7, 6 otherwise (Sec. 4.1), or the airframe file's");
-  sub->add_option("--drag", opts->request.drag, "Yaw drag in (B.16): omega3 = -gamma w3 as in Eq. (8), psidot = as printed")
+  sub->add_option("--drag", opts->request.drag,
+                  "Yaw drag in (B.16): omega3 = -gamma w3 as in Eq. (8), psidot = as printed")
       ->check(CLI::IsMember({"omega3", "psidot"}));
   sub->add_option("--starts", opts->request.starts, "Number of starting points of the multi-start search")
       ->check(CLI::PositiveNumber);

@@ -16,8 +16,6 @@ using nlohmann::json;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 // A counter-based stream: draw j of (seed, axis, sample) is splitmix64 of their mix, so samples
 // are independent of how many others are drawn.
 class Stream {

@@ -14,17 +14,22 @@ namespace hexmpc::equilibrium {
 
 const char* to_string(Status s) {
   switch (s) {
-    case Status::found: return "found";
-    case Status::no_equilibrium_within_bounds: return "no_equilibrium_within_bounds";
-    case Status::static_hover_exists: return "static_hover_exists";
+    case Status::found:
+      return "found";
+    case Status::no_equilibrium_within_bounds:
+      return "no_equilibrium_within_bounds";
+    case Status::static_hover_exists:
+      return "static_hover_exists";
   }
   return "?";
 }
 
 const char* to_string(DragForm d) {
   switch (d) {
-    case DragForm::yaw_rate_w3: return "omega3";
-    case DragForm::euler_psi_dot: return "psidot";
+    case DragForm::yaw_rate_w3:
+      return "omega3";
+    case DragForm::euler_psi_dot:
+      return "psidot";
   }
   return "?";
 }
@@ -56,11 +61,11 @@ Thrusts EquilibriumConstraints::thrusts(const Eigen::VectorXd& z) const {
 Eigen::Vector4d EquilibriumConstraints::residual(const Eigen::VectorXd& z) const {
   const double phi = z[0], theta = z[1], psi_dot = z[2];
   const Eigen::VectorXd u = z.tail(z.size() - 3);
-  const Vec3 w = body_rates(phi, theta, psi_dot);                        // (B.15)
+  const Vec3 w = body_rates(phi, theta, psi_dot);                           // (B.15)
   const double yaw_rate = drag_ == DragForm::yaw_rate_w3 ? w[2] : psi_dot;  // tau_r3 = -gamma * this
   Eigen::Vector4d c;
-  c.head<3>() = T_w_ * u - w.cross(inertia_ * w);  // (B.16): T u = w x I w - tau_r
-  c[2] -= gamma_ * yaw_rate;                       // + tau_r, tau_r = [0 0 -gamma yaw_rate]
+  c.head<3>() = T_w_ * u - w.cross(inertia_ * w);              // (B.16): T u = w x I w - tau_r
+  c[2] -= gamma_ * yaw_rate;                                   // + tau_r, tau_r = [0 0 -gamma yaw_rate]
   c[3] = u.sum() * std::cos(phi) * std::cos(theta) - weight_;  // (B.17)
   return c;
 }
@@ -98,8 +103,6 @@ Eigen::MatrixXd EquilibriumConstraints::jacobian(const Eigen::VectorXd& z) const
 }
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Data of the NLopt callbacks. Variables x = [phi, theta, psi_dot, u_w..., s] in the spinning
 // problem, x = [u_w..., s] in the level static hover (phi = theta = psi_dot = 0).
@@ -240,8 +243,8 @@ LocalResult solve_from(const Problem& p, const Bounds& b, const Settings& s, con
   const double eq_tol[4] = {1e-12, 1e-12, 1e-12, 1e-12};
   nlopt_add_equality_mconstraint(opt, 4, equalities, const_cast<Problem*>(&p), eq_tol);
   const std::vector<double> in_tol(static_cast<std::size_t>(2 * p.n), 1e-12);
-  nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(2 * p.n), inequalities, const_cast<Problem*>(&p),
-                                   in_tol.data());
+  nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(2 * p.n), inequalities,
+                                   const_cast<Problem*>(&p), in_tol.data());
   nlopt_set_xtol_rel(opt, s.xtol_rel);
   nlopt_set_ftol_abs(opt, s.ftol_abs);
   nlopt_set_maxeval(opt, s.max_evaluations);
@@ -257,7 +260,8 @@ LocalResult solve_from(const Problem& p, const Bounds& b, const Settings& s, con
   r.max_residual = polish(*p.c, b, p.level_static, r.z);
   r.j_de = j_de_of(r.z, p.u_mean);
   const bool stopped_on_criterion =
-      (code > 0 && code != NLOPT_MAXEVAL_REACHED && code != NLOPT_MAXTIME_REACHED) || code == NLOPT_ROUNDOFF_LIMITED;
+      (code > 0 && code != NLOPT_MAXEVAL_REACHED && code != NLOPT_MAXTIME_REACHED) ||
+      code == NLOPT_ROUNDOFF_LIMITED;
   r.converged = stopped_on_criterion && r.max_residual <= s.residual_tolerance;
   return r;
 }
@@ -281,7 +285,7 @@ void fill_point(const EquilibriumConstraints& c, const Eigen::VectorXd& z, doubl
   out.theta = z[1];
   out.psi_dot = z[2];
   out.body_rates = body_rates(z[0], z[1], z[2]).array() + 0.0;  // (B.15); + 0.0 turns -0 into 0
-  out.w3bar = out.body_rates[2];                  // w_de3, Eq. (22)'s reference
+  out.w3bar = out.body_rates[2];                                // w_de3, Eq. (22)'s reference
   out.tilt = std::acos(std::clamp(std::cos(z[0]) * std::cos(z[1]), -1.0, 1.0));
   out.thrusts = c.thrusts(z);
   out.j_de = j_de_of(z, u_mean);
@@ -347,8 +351,9 @@ Result solve_dynamic_equilibrium(const model::Airframe& airframe, const model::R
   Problem p{&c, false, out.u_mean, n};
   std::mt19937 rng(settings.seed);
   std::uniform_real_distribution<double> angle(-max_angle, max_angle);
-  std::uniform_real_distribution<double> log_rate(std::log(settings.start_psi_dot_min),
-                                                  std::log(std::min(settings.start_psi_dot_max, settings.max_psi_dot)));
+  std::uniform_real_distribution<double> log_rate(
+      std::log(settings.start_psi_dot_min),
+      std::log(std::min(settings.start_psi_dot_max, settings.max_psi_dot)));
   std::uniform_real_distribution<double> thrust(u_min, u_max);
   std::bernoulli_distribution sign(0.5);
   std::vector<LocalResult> minima;
@@ -401,9 +406,10 @@ Result solve_dynamic_equilibrium(const model::Airframe& airframe, const model::R
 
   if (minima.empty()) {
     out.status = Status::no_equilibrium_within_bounds;
-    msg << "no equilibrium: none of " << out.starts_run << " starts reached a point satisfying (B.16)-(B.17) with "
-        << u_min << " <= u_i <= " << u_max << " N and " << settings.min_psi_dot << " <= |psi_dot| <= "
-        << settings.max_psi_dot << " rad/s (a multi-start search, not a proof), and no level static hover exists";
+    msg << "no equilibrium: none of " << out.starts_run
+        << " starts reached a point satisfying (B.16)-(B.17) with " << u_min << " <= u_i <= " << u_max
+        << " N and " << settings.min_psi_dot << " <= |psi_dot| <= " << settings.max_psi_dot
+        << " rad/s (a multi-start search, not a proof), and no level static hover exists";
     out.message = msg.str();
     return out;
   }
@@ -412,7 +418,8 @@ Result solve_dynamic_equilibrium(const model::Airframe& airframe, const model::R
   msg << "spinning equilibrium: w3bar = " << out.w3bar << " rad/s, J_de = " << out.j_de << " N; "
       << out.starts_converged << " of " << out.starts_run << " starts converged to " << minima.size()
       << " distinct local minima";
-  if (out.static_hover_feasible) msg << "; a level static hover also exists (J_de " << out.static_hover_j_de << " N)";
+  if (out.static_hover_feasible)
+    msg << "; a level static hover also exists (J_de " << out.static_hover_j_de << " N)";
   out.message = msg.str();
   return out;
 }

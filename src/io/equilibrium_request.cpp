@@ -12,8 +12,6 @@ namespace hexmpc::io {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 double deg(double rad) { return rad * 180.0 / kPi; }
 
 // Arrays built element by element: GCC 12 warns (-Warray-bounds, a false positive) on nlohmann's
@@ -41,8 +39,9 @@ std::vector<int> parse_rotor_list(const std::string& text) {
       used = 0;
     }
     if (item.empty() || used != item.size()) {
-      throw InputError("", "--stopped",
-                       "expected a comma-separated list of rotor numbers 1..6 (e.g. 1,6), got '" + text + "'");
+      throw InputError(
+          "", "--stopped",
+          "expected a comma-separated list of rotor numbers 1..6 (e.g. 1,6), got '" + text + "'");
     }
     rotors.push_back(r);
   }
@@ -56,10 +55,12 @@ EquilibriumReport solve_equilibrium(const EquilibriumRequest& q) {
   if (q.drag != "omega3" && q.drag != "psidot") {
     throw InputError("", q.names.drag, "expected omega3 or psidot, got '" + q.drag + "'");
   }
-  if (q.starts < 1) throw InputError("", q.names.starts, "expected a positive number, got " + std::to_string(q.starts));
+  if (q.starts < 1)
+    throw InputError("", q.names.starts, "expected a positive number, got " + std::to_string(q.starts));
   EquilibriumReport rep;
   try {
-    rep.failure = q.failure_case ? model::RotorFailure::paper_case(*q.failure_case) : model::RotorFailure::stopped(*q.stopped);
+    rep.failure = q.failure_case ? model::RotorFailure::paper_case(*q.failure_case)
+                                 : model::RotorFailure::stopped(*q.stopped);
   } catch (const ParameterError& e) {
     throw InputError("", q.failure_case ? q.names.failure_case : q.names.stopped, e.what());
   }
@@ -78,8 +79,10 @@ EquilibriumReport solve_equilibrium(const EquilibriumRequest& q) {
     const double paper_u_max = p.u_max;
     const bool has_u_max = j.is_object() && j.contains("u_max");
     p = parse_airframe(j, file, "");
-    if (has_u_max) rep.u_max_source = q.airframe_file.empty() ? "airframe" : "airframe file";
-    else p.u_max = paper_u_max;
+    if (has_u_max)
+      rep.u_max_source = q.airframe_file.empty() ? "airframe" : "airframe file";
+    else
+      p.u_max = paper_u_max;
     try {
       model::Airframe check(p);
     } catch (const ParameterError& e) {
@@ -96,7 +99,8 @@ EquilibriumReport solve_equilibrium(const EquilibriumRequest& q) {
     throw InputError("", q.names.u_max, e.what());
   }
   rep.airframe = p;
-  rep.settings.drag = q.drag == "psidot" ? equilibrium::DragForm::euler_psi_dot : equilibrium::DragForm::yaw_rate_w3;
+  rep.settings.drag =
+      q.drag == "psidot" ? equilibrium::DragForm::euler_psi_dot : equilibrium::DragForm::yaw_rate_w3;
   rep.settings.starts = q.starts;
   rep.result = equilibrium::solve_dynamic_equilibrium(model::Airframe(p), rep.failure, rep.settings);
   return rep;

@@ -30,7 +30,7 @@ class FlightMetrics {
       min_altitude = x[2];
       min_altitude_t = t;
     }
-    max_tilt_deg = std::max(max_tilt_deg, tilt * 180.0 / 3.14159265358979323846);
+    max_tilt_deg = std::max(max_tilt_deg, tilt * 180.0 / kPi);
     if (t >= window_start_ - 1e-9) {
       if (!window_started_) {
         window_started_ = true;
@@ -39,11 +39,12 @@ class FlightMetrics {
       }
       window_max_horizontal_error = std::max(window_max_horizontal_error, e.head<2>().norm());
       window_max_vertical_error = std::max(window_max_vertical_error, std::abs(e[2]));
-      window_max_tilt_deg = std::max(window_max_tilt_deg, tilt * 180.0 / 3.14159265358979323846);
-      if (t > window_first_t_) window_mean_drift = (x.head<3>() - window_first_position_).norm() / (t - window_first_t_);
+      window_max_tilt_deg = std::max(window_max_tilt_deg, tilt * 180.0 / kPi);
+      if (t > window_first_t_)
+        window_mean_drift = (x.head<3>() - window_first_position_).norm() / (t - window_first_t_);
     }
     final_position_error = e.norm();
-    final_tilt_deg = tilt * 180.0 / 3.14159265358979323846;
+    final_tilt_deg = tilt * 180.0 / kPi;
   }
 
   bool window_reached() const { return window_started_; }
@@ -84,7 +85,7 @@ class WindowMetrics {
 
   void add(double t, const State& x) {
     if (t < spec.t_from - 1e-9 || t > spec.t_to + 1e-9) return;
-    constexpr double kDeg = 180.0 / 3.14159265358979323846;
+    constexpr double kDeg = 180.0 / kPi;
     if (!started) {
       started = true;
       t_first = t;
