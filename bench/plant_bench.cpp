@@ -58,8 +58,12 @@ void bm_plant_sample(benchmark::State& st, Variant v) {
   st.counters["steps_per_sample"] = static_cast<double>(plant.steps() - steps0) / static_cast<double>(k);
 }
 
-BENCHMARK_CAPTURE(bm_plant_sample, ideal, Variant::ideal)->Name("BM_PlantSample/ideal")->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(bm_plant_sample, rotor_lag, Variant::rotor_lag)->Name("BM_PlantSample/rotor_lag")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(bm_plant_sample, ideal, Variant::ideal)
+    ->Name("BM_PlantSample/ideal")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(bm_plant_sample, rotor_lag, Variant::rotor_lag)
+    ->Name("BM_PlantSample/rotor_lag")
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(bm_plant_sample, rotor_lag_rate, Variant::rotor_lag_rate)
     ->Name("BM_PlantSample/rotor_lag_rate")
     ->Unit(benchmark::kMicrosecond);

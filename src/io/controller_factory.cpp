@@ -3,8 +3,8 @@
 #include <cmath>
 
 #include "io/errors.hpp"
-#include "model/errors.hpp"
 #include "io/recovery_judge.hpp"
+#include "model/errors.hpp"
 
 namespace hexmpc::io {
 
@@ -28,9 +28,9 @@ ResolvedYawRate resolve(const Scenario& s, const YawRateReference& in, const mod
   y.w3bar = in.w3bar;
   y.t_mid = in.t_mid;
   if (!in.enabled || !in.from_equilibrium) return y;
-  const equilibrium::Result eq =
-      solution ? *solution
-               : equilibrium::solve_dynamic_equilibrium(model::Airframe(s.airframe), rotors, equilibrium::Settings{});
+  const equilibrium::Result eq = solution ? *solution
+                                          : equilibrium::solve_dynamic_equilibrium(
+                                                model::Airframe(s.airframe), rotors, equilibrium::Settings{});
   y.equilibrium = {{"status", equilibrium::to_string(eq.status)}, {"message", eq.message}};
   if (eq.status != equilibrium::Status::found) {
     throw InputError(s.source, "/cost/yaw_rate_reference/w3bar",
@@ -88,14 +88,16 @@ ControllerSpec controller_spec(const Scenario& s, const CostSection& cost, const
 
 std::optional<equilibrium::Result> failure_equilibrium(const Scenario& s) {
   if (s.failure.rotors.working_count() == kRotorCount) return std::nullopt;
-  return equilibrium::solve_dynamic_equilibrium(model::Airframe(s.airframe), s.failure.rotors, equilibrium::Settings{});
+  return equilibrium::solve_dynamic_equilibrium(model::Airframe(s.airframe), s.failure.rotors,
+                                                equilibrium::Settings{});
 }
 
 ResolvedYawRate resolve_yaw_rate(const Scenario& s, const std::optional<equilibrium::Result>& eq) {
   return resolve(s, s.cost.yaw_rate, s.failure.rotors, eq ? &*eq : nullptr);
 }
 
-std::vector<std::string> feasibility_warnings(const Scenario& s, const std::optional<equilibrium::Result>& eq) {
+std::vector<std::string> feasibility_warnings(const Scenario& s,
+                                              const std::optional<equilibrium::Result>& eq) {
   std::vector<std::string> out;
   if (eq && eq->status == equilibrium::Status::no_equilibrium_within_bounds) {
     out.push_back("/failure/stopped_rotors: no hover within the thrust bounds for stopped rotors " +
@@ -105,7 +107,9 @@ std::vector<std::string> feasibility_warnings(const Scenario& s, const std::opti
   return out;
 }
 
-std::vector<std::string> feasibility_warnings(const Scenario& s) { return feasibility_warnings(s, failure_equilibrium(s)); }
+std::vector<std::string> feasibility_warnings(const Scenario& s) {
+  return feasibility_warnings(s, failure_equilibrium(s));
+}
 
 ControllerPlan plan_controllers(const Scenario& s, const ResolvedYawRate& yaw) {
   ControllerPlan plan;
@@ -117,7 +121,8 @@ ControllerPlan plan_controllers(const Scenario& s, const ResolvedYawRate& yaw) {
   // Sec. 5: the six-rotor controller flies first. (The parser refuses "equilibrium" in its yaw-rate
   // reference: a six-rotor vehicle hovers without spinning.)
   const ResolvedYawRate nominal_yaw = resolve(s, s.nominal_cost->yaw_rate, model::RotorFailure{}, nullptr);
-  plan.nominal = controller_spec(s, *s.nominal_cost, model::RotorFailure{}, nominal_yaw, "/nominal_controller", alpha);
+  plan.nominal =
+      controller_spec(s, *s.nominal_cost, model::RotorFailure{}, nominal_yaw, "/nominal_controller", alpha);
   // The controller designed for the failure flies from the switch, its horizon (16) growing from
   // zero at controller_switch.alpha.
   plan.primary = controller_spec(s, s.cost, s.failure.rotors, yaw, "/controller",
@@ -144,11 +149,12 @@ VehiclePlan resolve_vehicle(const Scenario& s) {
   VehiclePlan plan;
   plan.plant = s.plant;
   // The true rotors' range: the plant's (the controller's bounds (18) are /airframe's).
-  plan.actuators = {s.failure.rotors, s.plant.airframe.u_min, s.plant.airframe.u_max, s.failure.stopped_thrust,
-                    s.recovery.t_settle, s.failure.time};
+  plan.actuators = {s.failure.rotors,         s.plant.airframe.u_min, s.plant.airframe.u_max,
+                    s.failure.stopped_thrust, s.recovery.t_settle,    s.failure.time};
   plan.loop = s.simulation;
   if (has_in_flight_failure(s)) plan.loop.windows = failure_windows(s);
-  plan.reference.position = Vec3(s.cost.state_reference[0], s.cost.state_reference[1], s.cost.state_reference[2]);
+  plan.reference.position =
+      Vec3(s.cost.state_reference[0], s.cost.state_reference[1], s.cost.state_reference[2]);
   plan.reference.window = s.recovery.window;
   plan.x0 = s.initial_state.x;
   return plan;

@@ -6,11 +6,10 @@
 // the scenario again. `hexmpc run`, a sweep's runs and the Python module's Controller and Plant
 // are built from the same plan.
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "equilibrium/dynamic_equilibrium.hpp"
 #include "io/controller_methods.hpp"
@@ -84,7 +83,8 @@ sim::TraceSchema trace_schema(const ControllerPlan& controller, const sim::Close
 /// "Warnings"); empty for every shipped config. Today one: a stopped set with no hover, static
 /// or spinning, within the thrust bounds (the Appendix B search finds none, e.g. too little
 /// thrust for m g). Flying it is a legitimate experiment (how the vehicle falls), so it is no error.
-std::vector<std::string> feasibility_warnings(const Scenario& s, const std::optional<equilibrium::Result>& eq);
+std::vector<std::string> feasibility_warnings(const Scenario& s,
+                                              const std::optional<equilibrium::Result>& eq);
 std::vector<std::string> feasibility_warnings(const Scenario& s);  // solves failure_equilibrium(s) itself
 
 }  // namespace hexmpc::io

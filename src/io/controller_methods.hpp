@@ -20,8 +20,8 @@ namespace hexmpc::io {
 /// scenario its settings are (for errors). A copy: building reads nothing else.
 struct ControllerSpec {
   ControllerType type = ControllerType::open_loop;
-  std::string source;  // the scenario file
-  std::string path;    // "/controller" or "/nominal_controller"
+  std::string source;          // the scenario file
+  std::string path;            // "/controller" or "/nominal_controller"
   ControllerSection settings;  // dt, open-loop thrusts or schedule, C/GMRES settings (alpha as flown)
   model::AirframeParameters airframe;
   model::RotorFailure rotors;  // designed for these stopped
@@ -51,7 +51,7 @@ const ControllerMethod& controller_method(ControllerType type);
 /// What flies: one controller, or (Sec. 5) a six-rotor nominal controller first and, with a
 /// switch, the controller designed for the failure from `switch_time` on.
 struct ControllerPlan {
-  ControllerSpec primary;                // the controller designed for the failure
+  ControllerSpec primary;                 // the controller designed for the failure
   std::optional<ControllerSpec> nominal;  // flies first (NO: throughout)
   std::optional<double> switch_time;      // FTO: when `primary` takes over from `nominal`
 };

@@ -11,9 +11,12 @@ namespace {
 std::string escape_pointer_token(const std::string& s) {
   std::string out;
   for (char c : s) {
-    if (c == '~') out += "~0";
-    else if (c == '/') out += "~1";
-    else out += c;
+    if (c == '~')
+      out += "~0";
+    else if (c == '/')
+      out += "~1";
+    else
+      out += c;
   }
   return out;
 }
@@ -52,17 +55,25 @@ json parse_json_strict(const std::string& text, const std::string& file) {
     // Each frame keeps its path, so depth d costs O(d^2) bytes: a 400 kB file of '[' took
     // gigabytes. No scenario or sweep comes near this depth.
     if (stack.size() >= kMaxJsonDepth) {
-      throw InputError(file, path, "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels of objects and arrays");
+      throw InputError(
+          file, path,
+          "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels of objects and arrays");
     }
     if (!stack.empty() && !stack.back().is_object) ++stack.back().next_index;
     stack.push_back({is_object, {}, path, {}, 0});
   };
   json::parser_callback_t cb = [&](int, json::parse_event_t event, json& parsed) {
     switch (event) {
-      case json::parse_event_t::object_start: open(true); break;
-      case json::parse_event_t::array_start: open(false); break;
+      case json::parse_event_t::object_start:
+        open(true);
+        break;
+      case json::parse_event_t::array_start:
+        open(false);
+        break;
       case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end: stack.pop_back(); break;
+      case json::parse_event_t::array_end:
+        stack.pop_back();
+        break;
       case json::parse_event_t::key: {
         Frame& f = stack.back();
         f.last_key = parsed.get<std::string>();
@@ -87,7 +98,9 @@ json parse_json_strict(const std::string& text, const std::string& file) {
     // A number that overflows a double (e.g. 1e999) while reading the value at the current key.
     std::string what = e.what();
     const auto at = what.find("] ");
-    throw InputError(file, child_path(), "expected a finite number (" + (at == std::string::npos ? what : what.substr(at + 2)) + ")");
+    throw InputError(
+        file, child_path(),
+        "expected a finite number (" + (at == std::string::npos ? what : what.substr(at + 2)) + ")");
   }
   if (!duplicate.empty()) throw InputError(file, duplicate, "duplicate key (each key may appear once)");
   return j;
@@ -96,7 +109,8 @@ json parse_json_strict(const std::string& text, const std::string& file) {
 json read_json_file(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path.string(), "", "no such file");
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path.string(), "", "is a directory, expected a JSON file");
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path.string(), "", "is a directory, expected a JSON file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string(), "", "cannot be opened for reading");
   std::ostringstream ss;
@@ -106,17 +120,24 @@ json read_json_file(const std::filesystem::path& path) {
 
 std::string describe(const json& v) {
   switch (v.type()) {
-    case json::value_t::null: return "null";
-    case json::value_t::boolean: return std::string("the boolean ") + (v.get<bool>() ? "true" : "false");
+    case json::value_t::null:
+      return "null";
+    case json::value_t::boolean:
+      return std::string("the boolean ") + (v.get<bool>() ? "true" : "false");
     // A --set VALUE that is not JSON becomes a string as given, so it may hold invalid UTF-8:
     // dump() would throw for it; replace such bytes with U+FFFD in the message.
-    case json::value_t::string: return "the string " + v.dump(-1, ' ', false, json::error_handler_t::replace);
+    case json::value_t::string:
+      return "the string " + v.dump(-1, ' ', false, json::error_handler_t::replace);
     case json::value_t::number_integer:
     case json::value_t::number_unsigned:
-    case json::value_t::number_float: return "the number " + number_text(v);
-    case json::value_t::object: return "an object";
-    case json::value_t::array: return "an array of " + std::to_string(v.size());
-    default: return "an unsupported value";
+    case json::value_t::number_float:
+      return "the number " + number_text(v);
+    case json::value_t::object:
+      return "an object";
+    case json::value_t::array:
+      return "an array of " + std::to_string(v.size());
+    default:
+      return "an unsupported value";
   }
 }
 
@@ -159,7 +180,8 @@ double ObjectReader::positive(const std::string& key, double fallback) {
 
 double ObjectReader::non_negative(const std::string& key, double fallback) {
   const double d = number(key, fallback);
-  if (!(d >= 0)) fail(key, "expected a number >= 0, got " + (has(key) ? v_.at(key).dump() : std::to_string(d)));
+  if (!(d >= 0))
+    fail(key, "expected a number >= 0, got " + (has(key) ? v_.at(key).dump() : std::to_string(d)));
   return d;
 }
 
@@ -169,17 +191,19 @@ long ObjectReader::integer(const std::string& key, long fallback, long min, long
   long n = 0;
   if (v->is_number_integer() || v->is_number_unsigned()) {
     if (v->is_number_unsigned() && v->get<unsigned long long>() > static_cast<unsigned long long>(max)) {
-      fail(key, "expected an integer " + std::to_string(min) + ".." + std::to_string(max) + ", got " + v->dump());
+      fail(key,
+           "expected an integer " + std::to_string(min) + ".." + std::to_string(max) + ", got " + v->dump());
     }
     n = v->get<long>();
-  } else if (v->is_number_float() && std::isfinite(v->get<double>()) && std::floor(v->get<double>()) == v->get<double>() &&
-             std::abs(v->get<double>()) < 1e15) {
+  } else if (v->is_number_float() && std::isfinite(v->get<double>()) &&
+             std::floor(v->get<double>()) == v->get<double>() && std::abs(v->get<double>()) < 1e15) {
     n = static_cast<long>(v->get<double>());
   } else {
     fail(key, "expected an integer, got " + describe(*v));
   }
   if (n < min || n > max) {
-    fail(key, "expected an integer " + std::to_string(min) + ".." + std::to_string(max) + ", got " + std::to_string(n));
+    fail(key, "expected an integer " + std::to_string(min) + ".." + std::to_string(max) + ", got " +
+                  std::to_string(n));
   }
   return n;
 }
@@ -213,7 +237,8 @@ std::string ObjectReader::choice(const std::string& key, const std::string& fall
   fail(key, "expected one of " + list + ", got \"" + s + "\"");
 }
 
-std::vector<double> ObjectReader::numbers(const std::string& key, std::size_t count, const std::vector<double>& fallback) {
+std::vector<double> ObjectReader::numbers(const std::string& key, std::size_t count,
+                                          const std::vector<double>& fallback) {
   const json* v = get(key);
   if (!v) return fallback;
   if (!v->is_array() || v->size() != count) {
@@ -221,7 +246,8 @@ std::vector<double> ObjectReader::numbers(const std::string& key, std::size_t co
                   (v->is_array() ? std::to_string(v->size()) : describe(*v)));
   }
   std::vector<double> out(count);
-  for (std::size_t i = 0; i < count; ++i) out[i] = finite_number((*v)[i], file_, child_path(key) + "/" + std::to_string(i));
+  for (std::size_t i = 0; i < count; ++i)
+    out[i] = finite_number((*v)[i], file_, child_path(key) + "/" + std::to_string(i));
   return out;
 }
 

@@ -4,12 +4,11 @@
 #include <array>
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "io/errors.hpp"
 #include "model/named_enum.hpp"
@@ -49,7 +48,8 @@ class ObjectReader {
   long integer(const std::string& key, long fallback, long min, long max);
   bool boolean(const std::string& key, bool fallback);
   std::string string(const std::string& key, const std::string& fallback);
-  std::string choice(const std::string& key, const std::string& fallback, const std::vector<std::string>& allowed);
+  std::string choice(const std::string& key, const std::string& fallback,
+                     const std::vector<std::string>& allowed);
   /// choice() over a closed set's name table, returning its value: the one place a name is read.
   template <class E, std::size_t N>
   E named(const std::string& key, E fallback, const NameTable<E, N>& table) {

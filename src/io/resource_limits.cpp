@@ -1,10 +1,10 @@
 #include "io/resource_limits.hpp"
 
-#include "io/controller_factory.hpp"
-#include "io/errors.hpp"
-
 #include <cmath>
 #include <cstdio>
+
+#include "io/controller_factory.hpp"
+#include "io/errors.hpp"
 
 namespace hexmpc::io {
 
@@ -36,12 +36,15 @@ std::string format_bytes(double bytes) {
     ++u;
   }
   char buf[64];
-  if (u == 0) std::snprintf(buf, sizeof buf, "%.0f bytes", bytes);
-  else std::snprintf(buf, sizeof buf, "%.3g %s", bytes, kUnits[u]);
+  if (u == 0)
+    std::snprintf(buf, sizeof buf, "%.0f bytes", bytes);
+  else
+    std::snprintf(buf, sizeof buf, "%.3g %s", bytes, kUnits[u]);
   return buf;
 }
 
-std::string check_run(const Scenario& s, const ResourceEstimate& e, const ResourceLimits& limits, bool allow_large) {
+std::string check_run(const Scenario& s, const ResourceEstimate& e, const ResourceLimits& limits,
+                      bool allow_large) {
   char samples[64];
   std::snprintf(samples, sizeof samples, "%.4g", e.samples);
   if (!(e.samples <= kMaxSamples)) {
@@ -59,9 +62,10 @@ std::string check_run(const Scenario& s, const ResourceEstimate& e, const Resour
   }
   if (e.memory_bytes > static_cast<double>(limits.max_memory_bytes)) {
     const std::string figures = e.memory_figures.empty() ? "" : e.memory_figures + ", ";
-    return "the controller would need about " + format_bytes(e.memory_bytes) + " of memory (" + figures + samples +
-           " updates), above the limit of " + format_bytes(static_cast<double>(limits.max_memory_bytes)) + "; " +
-           e.memory_advice + ", shorten /simulation/duration, or pass --allow-large";
+    return "the controller would need about " + format_bytes(e.memory_bytes) + " of memory (" + figures +
+           samples + " updates), above the limit of " +
+           format_bytes(static_cast<double>(limits.max_memory_bytes)) + "; " + e.memory_advice +
+           ", shorten /simulation/duration, or pass --allow-large";
   }
   return "";
 }
@@ -72,17 +76,19 @@ std::string check_sweep(double runs, double trace_bytes, double memory_bytes, co
   char n[64];
   std::snprintf(n, sizeof n, "%.4g", runs);
   if (runs > static_cast<double>(limits.max_sweep_runs)) {
-    return std::string("the sweep has ") + n + " runs, above the limit of " + std::to_string(limits.max_sweep_runs) +
+    return std::string("the sweep has ") + n + " runs, above the limit of " +
+           std::to_string(limits.max_sweep_runs) +
            "; fewer grid values or random samples, or pass --allow-large";
   }
   if (trace_bytes > static_cast<double>(limits.max_trace_bytes)) {
-    return "the sweep's traces would be about " + format_bytes(trace_bytes) + " (" + n + " runs), above the limit of " +
-           format_bytes(static_cast<double>(limits.max_trace_bytes)) +
+    return "the sweep's traces would be about " + format_bytes(trace_bytes) + " (" + n +
+           " runs), above the limit of " + format_bytes(static_cast<double>(limits.max_trace_bytes)) +
            "; use --traces none or failed, raise /output/trace_every, or pass --allow-large";
   }
   if (memory_bytes > static_cast<double>(limits.max_memory_bytes)) {
     return "the sweep's parallel runs would need about " + format_bytes(memory_bytes) +
-           " of memory at once, above the limit of " + format_bytes(static_cast<double>(limits.max_memory_bytes)) +
+           " of memory at once, above the limit of " +
+           format_bytes(static_cast<double>(limits.max_memory_bytes)) +
            "; lower --jobs, /controller/N or /controller/kmax, or pass --allow-large";
   }
   return "";

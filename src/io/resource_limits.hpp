@@ -17,20 +17,20 @@ namespace hexmpc::io {
 inline constexpr double kTraceBytesPerValue = 21.0;
 
 /// Default limits, stated in README.md ("Limits").
-inline constexpr std::uint64_t kDefaultMaxTraceBytes = 2ull << 30;    // 2 GiB of trace.csv per command
-inline constexpr std::uint64_t kDefaultMaxMemoryBytes = 4ull << 30;   // 4 GiB of controller memory at once
-inline constexpr std::uint64_t kDefaultMaxSweepRuns = 1000000;        // runs in one sweep file
+inline constexpr std::uint64_t kDefaultMaxTraceBytes = 2ull << 30;   // 2 GiB of trace.csv per command
+inline constexpr std::uint64_t kDefaultMaxMemoryBytes = 4ull << 30;  // 4 GiB of controller memory at once
+inline constexpr std::uint64_t kDefaultMaxSweepRuns = 1000000;       // runs in one sweep file
 
 /// Beyond this many control samples a run cannot be represented (the sample index is a long and
 /// times are k * dt in doubles), whatever the flags: 2^50, about 36 years at 1 ms.
 inline constexpr double kMaxSamples = 1125899906842624.0;
 
 struct ResourceEstimate {
-  double samples = 0;        // control samples, duration / dt (+1 for the final one)
-  double trace_rows = 0;     // rows of trace.csv (0 when no trace is written)
-  double trace_columns = 0;  // columns of trace.csv
-  double trace_bytes = 0;    // estimated size of trace.csv [bytes]
-  double memory_bytes = 0;   // estimated memory of the controller and its per-update record [bytes]
+  double samples = 0;          // control samples, duration / dt (+1 for the final one)
+  double trace_rows = 0;       // rows of trace.csv (0 when no trace is written)
+  double trace_columns = 0;    // columns of trace.csv
+  double trace_bytes = 0;      // estimated size of trace.csv [bytes]
+  double memory_bytes = 0;     // estimated memory of the controller and its per-update record [bytes]
   std::string memory_figures;  // the settings that size it, for a refusal ("N = 50, kmax = 5")
   std::string memory_advice;   // what lowers it ("lower /controller/N or /controller/kmax")
 };
@@ -51,7 +51,8 @@ std::string format_bytes(double bytes);
 /// Checks a run against the limits. Returns "" when it is within them, else a message saying
 /// what was estimated, the limit, and (when the limit may be lifted) "--allow-large". Runs
 /// beyond kMaxSamples are refused even with allow_large.
-std::string check_run(const Scenario& s, const ResourceEstimate& e, const ResourceLimits& limits, bool allow_large);
+std::string check_run(const Scenario& s, const ResourceEstimate& e, const ResourceLimits& limits,
+                      bool allow_large);
 
 /// check_run with the default limits, as `hexmpc run` and `validate` (and the Python module)
 /// apply it: throws InputError(s.source, "", "refused: ...") when the run is refused.

@@ -15,11 +15,13 @@ namespace {
 
 std::string row_semantics(const sim::PlantSettings& p) {
   if (p.has_rotor_lag()) {
-    return "row k: state at t_k; u1..u6: the rotors' thrusts at t_k (rotor lag), u*_cmd: the command over [t_k, t_k+1)";
+    return "row k: state at t_k; u1..u6: the rotors' thrusts at t_k (rotor lag), u*_cmd: the command over "
+           "[t_k, t_k+1)";
   }
   for (double e : p.efficiency) {
     if (e != 1.0) {
-      return "row k: state at t_k; u1..u6: the rotors' thrusts (/plant/efficiency times the clipped command) over "
+      return "row k: state at t_k; u1..u6: the rotors' thrusts (/plant/efficiency times the clipped command) "
+             "over "
              "[t_k, t_k+1)";
     }
   }
@@ -67,8 +69,8 @@ TraceOutputs open_trace(const Scenario& s, const RunOptions& opt, RunReport& rep
 }
 
 /// Stage 5: the trace committed, its block in the summary, the summary written.
-void write_outputs(const Scenario& s, const RunPlan& plan, const sim::Controller& controller, const RunOptions& opt,
-                   TraceOutputs& trace, RunReport& rep) {
+void write_outputs(const Scenario& s, const RunPlan& plan, const sim::Controller& controller,
+                   const RunOptions& opt, TraceOutputs& trace, RunReport& rep) {
   if (trace.memory) trace.memory->finish();
   if (trace.file) trace.file->commit();
   if (trace.file || trace.memory) {
@@ -76,7 +78,8 @@ void write_outputs(const Scenario& s, const RunPlan& plan, const sim::Controller
         {"file", trace.file ? json(rep.trace_file.filename().string()) : json(nullptr)},
         {"rows", trace.file ? trace.file->rows_written() : trace.memory->rows_kept()},
         {"every", s.output.trace_every},
-        {"columns", sim::column_names(sim::trace_schema(controller, plan.vehicle.loop.sensors, plan.vehicle.plant.disturbance.active()))},
+        {"columns", sim::column_names(sim::trace_schema(controller, plan.vehicle.loop.sensors,
+                                                        plan.vehicle.plant.disturbance.active()))},
         {"row_semantics", row_semantics(plan.vehicle.plant)}};
   }
   if (opt.out_dir) {
@@ -99,15 +102,16 @@ RunReport run_scenario(const Scenario& s, const RunOptions& opt) {
   TraceOutputs trace = open_trace(s, opt, rep);
 
   const auto t0 = std::chrono::steady_clock::now();  // 3. fly
-  rep.record = sim::run_closed_loop(plan.vehicle.plant, actuators, *controller, plan.vehicle.x0, plan.vehicle.loop, plan.vehicle.reference,
-                                    trace.sink(), opt.interrupt);
+  rep.record = sim::run_closed_loop(plan.vehicle.plant, actuators, *controller, plan.vehicle.x0,
+                                    plan.vehicle.loop, plan.vehicle.reference, trace.sink(), opt.interrupt);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   bool recovered = false;  // 4. judge
   const json recovery = judge_recovery(s, rep.record, recovered);
   rep.status = verdict(s, rep.record, recovered);
   rep.update_us = update_times(*controller);
-  rep.summary = run_summary({s, rep.record, *controller, plan.yaw, rep.status, recovery, wall, rep.warnings, rep.update_us});
+  rep.summary = run_summary(
+      {s, rep.record, *controller, plan.yaw, rep.status, recovery, wall, rep.warnings, rep.update_us});
   write_outputs(s, plan, *controller, opt, trace, rep);  // 5. write
   return rep;
 }

@@ -35,7 +35,8 @@ json figures_json(const sim::Report& figures) {
 json controller_json(const sim::Controller& controller, const ResolvedYawRate& yaw) {
   json j = {{"name", controller.name()}};
   if (yaw.enabled) {
-    j["yaw_rate_reference"] = {{"w3bar", yaw.w3bar}, {"t_mid", yaw.t_mid},
+    j["yaw_rate_reference"] = {{"w3bar", yaw.w3bar},
+                               {"t_mid", yaw.t_mid},
                                {"source", yaw.equilibrium.is_null() ? "scenario" : "equilibrium"}};
     if (!yaw.equilibrium.is_null()) j["yaw_rate_reference"]["equilibrium"] = yaw.equilibrium;
   }
@@ -65,38 +66,49 @@ json events_json(const RunFacts& f) {
   const sim::RunRecord& r = f.record;
   const auto nullable = [](double v) { return std::isnan(v) ? json(nullptr) : json(v); };
   const auto window_json = [&](const sim::WindowMetrics& w) {
-    return json{{"t_from", w.spec.t_from}, {"t_to", w.spec.t_to}, {"complete", w.complete(s.controller.dt)},
+    return json{{"t_from", w.spec.t_from},
+                {"t_to", w.spec.t_to},
+                {"complete", w.complete(s.controller.dt)},
                 {"start_altitude", w.start_altitude},
                 {"max_altitude_drop", w.started ? json(w.max_altitude_drop) : json(nullptr)},
                 {"max_altitude_drop_t", w.max_altitude_drop_t},
-                {"max_tilt_deg", w.max_tilt_deg}, {"max_tilt_t", w.max_tilt_t},
-                {"max_vertical_error", w.max_vertical_error}, {"max_horizontal_error", w.max_horizontal_error}};
+                {"max_tilt_deg", w.max_tilt_deg},
+                {"max_tilt_t", w.max_tilt_t},
+                {"max_vertical_error", w.max_vertical_error},
+                {"max_horizontal_error", w.max_horizontal_error}};
   };
   const sim::WindowMetrics& lost = r.windows.at(0);
   const sim::WindowMetrics& hold = r.windows.at(1);
   json ev;
-  ev["failure"] = {{"time", s.failure.time}, {"rotors", s.failure.rotors.stopped_rotors()},
+  ev["failure"] = {{"time", s.failure.time},
+                   {"rotors", s.failure.rotors.stopped_rotors()},
                    {"stopped_thrust", name_of(sim::kStoppedThrustNames, s.failure.stopped_thrust)}};
   json a = window_json(lost);
-  const bool by_drop = !std::isnan(lost.altitude_drop_exceeded_t), by_tilt = !std::isnan(lost.tilt_exceeded_t);
+  const bool by_drop = !std::isnan(lost.altitude_drop_exceeded_t),
+             by_tilt = !std::isnan(lost.tilt_exceeded_t);
   a["altitude_drop_limit"] = lost.spec.altitude_drop_limit;
   a["tilt_limit_deg"] = lost.spec.tilt_limit_deg;
   a["altitude_drop_exceeded_t"] = nullable(lost.altitude_drop_exceeded_t);
   a["tilt_exceeded_t"] = nullable(lost.tilt_exceeded_t);
   a["lost_control"] = by_drop || by_tilt;
   a["lost_control_by"] = by_drop && by_tilt ? json(lost.altitude_drop_exceeded_t <= lost.tilt_exceeded_t
-                                                        ? "altitude_drop, then tilt" : "tilt, then altitude_drop")
-                         : by_drop ? json("altitude_drop") : by_tilt ? json("tilt") : json(nullptr);
+                                                       ? "altitude_drop, then tilt"
+                                                       : "tilt, then altitude_drop")
+                         : by_drop          ? json("altitude_drop")
+                         : by_tilt          ? json("tilt")
+                                            : json(nullptr);
   ev["after_failure"] = a;
   if (const auto sw = f.controller.switch_event()) {
-    json w = {{"time", s.controller_switch.time}, {"delay", s.controller_switch.delay}, {"switched", sw->switched}};
+    json w = {
+        {"time", s.controller_switch.time}, {"delay", s.controller_switch.delay}, {"switched", sw->switched}};
     if (sw->switched) {
       w["switched_at"] = sw->switched_at;
       w["command_before"] = vec(sw->command_before.data(), 6);
       w["command_after"] = vec(sw->command_after.data(), 6);
       double jump = 0.0;
       for (int i = 1; i <= kRotorCount; ++i) {
-        if (s.failure.rotors.is_working(i)) jump = std::max(jump, std::abs(sw->command_after[i - 1] - sw->command_before[i - 1]));
+        if (s.failure.rotors.is_working(i))
+          jump = std::max(jump, std::abs(sw->command_after[i - 1] - sw->command_before[i - 1]));
       }
       w["max_working_rotor_jump"] = jump;
     }
@@ -104,7 +116,8 @@ json events_json(const RunFacts& f) {
   }
   json h = window_json(hold);
   h["held"] = f.recovery["checks"]["hold_vertical_error"]["pass"].get<bool>() &&
-              f.recovery["checks"]["hold_horizontal_error"]["pass"].get<bool>() && hold.complete(s.controller.dt);
+              f.recovery["checks"]["hold_horizontal_error"]["pass"].get<bool>() &&
+              hold.complete(s.controller.dt);
   ev["hold"] = h;
   return ev;
 }
@@ -124,8 +137,9 @@ json timing_statistics(std::vector<double> us) {
   auto q = [&](double p) { return quantile_of_sorted(us, p); };
   double sum = 0.0;
   for (double v : us) sum += v;
-  return {{"count", us.size()}, {"mean", sum / static_cast<double>(us.size())}, {"median", q(0.5)},
-          {"p99", q(0.99)}, {"max", us.back()}, {"clock", "steady_clock, update() only"}};
+  return {{"count", us.size()}, {"mean", sum / static_cast<double>(us.size())},
+          {"median", q(0.5)},   {"p99", q(0.99)},
+          {"max", us.back()},   {"clock", "steady_clock, update() only"}};
 }
 
 std::vector<double> update_times(const sim::Controller& controller) {

@@ -33,7 +33,8 @@ class DecimatedTrace : public sim::TraceSink {
 class TraceBuffer final : public DecimatedTrace {
  public:
   /// `expected_rows`: reserved up front (0: none).
-  explicit TraceBuffer(int every = 1, std::size_t expected_rows = 0) : DecimatedTrace(every), reserve_(expected_rows) {}
+  explicit TraceBuffer(int every = 1, std::size_t expected_rows = 0)
+      : DecimatedTrace(every), reserve_(expected_rows) {}
   void begin(const sim::TraceSchema& columns) override;
   const std::vector<std::string>& columns() const { return columns_; }
   const sim::TraceSchema& schema() const { return schema_; }  // with each column's unit and source
@@ -41,7 +42,9 @@ class TraceBuffer final : public DecimatedTrace {
   std::size_t rows() const { return columns_.empty() ? 0 : values_.size() / columns_.size(); }
 
  private:
-  void keep(const double* values, std::size_t count) override { values_.insert(values_.end(), values, values + count); }
+  void keep(const double* values, std::size_t count) override {
+    values_.insert(values_.end(), values, values + count);
+  }
   std::size_t reserve_;
   sim::TraceSchema schema_;
   std::vector<std::string> columns_;

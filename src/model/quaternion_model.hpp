@@ -4,8 +4,8 @@
 // allocation.
 #include <string_view>
 
-#include "model/airframe.hpp"
 #include "model/adjoint_products.hpp"
+#include "model/airframe.hpp"
 #include "model/attitude.hpp"
 #include "model/rotational_dynamics.hpp"
 

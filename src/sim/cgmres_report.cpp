@@ -49,23 +49,22 @@ void add_corrections(const CgmresReport& r, Report& out) {
 
 Report report_figures(const CgmresReport& r) {
   const solver::SolverSettings& settings = r.settings;
-  Report out = {
-      {"model", "", r.model},
-      {"layout", "", r.stage_layout},
-      {"bounds", "", r.bounds},
-      {"preconditioner", "", name(name_of(solver::kPreconditionerNames, settings.preconditioner))},
-      {"working_rotors", "", static_cast<long>(r.working_rotors)},
-      {"decision_dimension", "", static_cast<long>(r.decision_dimension)},
-      {"initial_solve/status", "", std::string(solver::to_string(r.initial.status))},
-      {"initial_solve/converged", "", r.initial.converged},
-      {"initial_solve/iterations", "", static_cast<long>(r.initial.iterations)},
-      {"initial_solve/residual_norm", "", r.initial.residual_norm},
-      {"initial_solve/optimality_error", "", r.initial.optimality_error},
-      {"updates", "", r.updates},
-      {"max_opt_error", "", r.max_optimality_error},
-      {"max_opt_error_t", "s", r.max_optimality_error_t},
-      {"method", "", name(name_of(solver::kMethodNames, settings.method))},
-      {"shooting", "", name(name_of(solver::kShootingNames, settings.shooting))}};
+  Report out = {{"model", "", r.model},
+                {"layout", "", r.stage_layout},
+                {"bounds", "", r.bounds},
+                {"preconditioner", "", name(name_of(solver::kPreconditionerNames, settings.preconditioner))},
+                {"working_rotors", "", static_cast<long>(r.working_rotors)},
+                {"decision_dimension", "", static_cast<long>(r.decision_dimension)},
+                {"initial_solve/status", "", std::string(solver::to_string(r.initial.status))},
+                {"initial_solve/converged", "", r.initial.converged},
+                {"initial_solve/iterations", "", static_cast<long>(r.initial.iterations)},
+                {"initial_solve/residual_norm", "", r.initial.residual_norm},
+                {"initial_solve/optimality_error", "", r.initial.optimality_error},
+                {"updates", "", r.updates},
+                {"max_opt_error", "", r.max_optimality_error},
+                {"max_opt_error_t", "s", r.max_optimality_error_t},
+                {"method", "", name(name_of(solver::kMethodNames, settings.method))},
+                {"shooting", "", name(name_of(solver::kShootingNames, settings.shooting))}};
   if (settings.shooting == solver::Shooting::multiple) {
     out.push_back({"max_defect", "", r.max_defect_norm});
     out.push_back({"max_defect_t", "s", r.max_defect_norm_t});
@@ -86,7 +85,8 @@ Report report_figures(const CgmresReport& r) {
 
 TraceSchema cgmres_trace_columns(const solver::SolverSettings& settings, std::string_view dummy_unit) {
   TraceSchema c;
-  for (int i = 1; i <= kRotorCount; ++i) c.push_back({"u" + std::to_string(i) + "_dummy", std::string(dummy_unit), ""});
+  for (int i = 1; i <= kRotorCount; ++i)
+    c.push_back({"u" + std::to_string(i) + "_dummy", std::string(dummy_unit), ""});
   c.push_back({"opt_error", "", ""});  // ||F(U, x, t)||_2 of (13) after the update
   c.push_back({"update_us", "us", ""});
   if (solver::corrections_enabled(settings)) {

@@ -37,12 +37,12 @@ struct CgmresReport {
   long updates = 0;
   double max_optimality_error = 0.0;
   double max_optimality_error_t = 0.0;
-  std::vector<double> update_us;   // one per update, steady clock, reserved up front
-  double max_defect_norm = 0.0;    // multiple shooting: the largest defect norm at an update's start
+  std::vector<double> update_us;  // one per update, steady clock, reserved up front
+  double max_defect_norm = 0.0;   // multiple shooting: the largest defect norm at an update's start
   double max_defect_norm_t = 0.0;
-  CorrectionStats corrections;     // the safeguard's or the converged reference's
-  long step_limited = 0;           // updates whose step was scaled down to step_limit
-  long restarts = 0;               // updates that restarted from (17)
+  CorrectionStats corrections;  // the safeguard's or the converged reference's
+  long step_limited = 0;        // updates whose step was scaled down to step_limit
+  long restarts = 0;            // updates that restarted from (17)
   double first_restart_t = -1.0, last_restart_t = -1.0;
 };
 

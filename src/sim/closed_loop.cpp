@@ -9,16 +9,22 @@ namespace hexmpc::sim {
 
 const char* to_string(RunStatus s) {
   switch (s) {
-    case RunStatus::completed: return "completed";
-    case RunStatus::diverged: return "diverged";
-    case RunStatus::singular: return "singular";
-    case RunStatus::integrator_failed: return "integrator_failed";
-    case RunStatus::interrupted: return "interrupted";
+    case RunStatus::completed:
+      return "completed";
+    case RunStatus::diverged:
+      return "diverged";
+    case RunStatus::singular:
+      return "singular";
+    case RunStatus::integrator_failed:
+      return "integrator_failed";
+    case RunStatus::interrupted:
+      return "interrupted";
   }
   return "unknown";
 }
 
-TraceSchema trace_schema(const TraceSchema& controller_columns, const SensorSettings& sensors, bool disturbance) {
+TraceSchema trace_schema(const TraceSchema& controller_columns, const SensorSettings& sensors,
+                         bool disturbance) {
   TraceSchema c = clock_columns();
   append(c, plant_state_columns());
   append(c, rotor_columns());
@@ -42,8 +48,8 @@ RunRecord run_closed_loop(const model::Airframe& airframe, Actuators& actuators,
                           const Controller::State& x0, const ClosedLoopSettings& s,
                           const FlightMetrics::Reference& reference, TraceSink* trace,
                           const std::atomic<bool>* interrupt) {
-  return run_closed_loop(PlantSettings::ideal(airframe.parameters()), actuators, controller, x0, s, reference, trace,
-                         interrupt);
+  return run_closed_loop(PlantSettings::ideal(airframe.parameters()), actuators, controller, x0, s, reference,
+                         trace, interrupt);
 }
 
 RunRecord run_closed_loop(const PlantSettings& p, Actuators& actuators, Controller& controller,
@@ -72,19 +78,19 @@ RunRecord run_closed_loop(const PlantSettings& p, Actuators& actuators, Controll
     const Controller::State& reading = sensors.measure(t, x);
     const ControlOutput cmd = controller.control(t, reading);
     const Thrusts applied = actuators.apply(t, cmd.thrusts);  // the rotors' set-points
-    const Thrusts thrust = plant.rotor_thrusts(applied);       // what they produce at t
+    const Thrusts thrust = plant.rotor_thrusts(applied);      // what they produce at t
     if (disturbed) disturbances.next();
 
     if (trace) {
       RowCursor out(row.data(), row.size());
-      out.put(t);                                      // clock
-      for (int i = 0; i < 13; ++i) out.put(x[i]);      // plant: the state (1)
+      out.put(t);                                  // clock
+      for (int i = 0; i < 13; ++i) out.put(x[i]);  // plant: the state (1)
       const Vec3 eta = model::quaternion_to_euler(x.segment<4>(9));
-      for (int i = 0; i < 3; ++i) out.put(eta[i]);     // (A.8)-(A.10)
-      for (int i = 0; i < kRotorCount; ++i) out.put(thrust[i]);        // actuators
-      for (int i = 0; i < kRotorCount; ++i) out.put(cmd.thrusts[i]);   // controller
+      for (int i = 0; i < 3; ++i) out.put(eta[i]);                    // (A.8)-(A.10)
+      for (int i = 0; i < kRotorCount; ++i) out.put(thrust[i]);       // actuators
+      for (int i = 0; i < kRotorCount; ++i) out.put(cmd.thrusts[i]);  // controller
       if (log_reading) {
-        for (int i = 0; i < 13; ++i) out.put(reading[i]);              // sensors
+        for (int i = 0; i < 13; ++i) out.put(reading[i]);  // sensors
       }
       if (disturbed) {
         for (int i = 0; i < 3; ++i) out.put(disturbances.force()[i]);  // disturbances
@@ -98,13 +104,15 @@ RunRecord run_closed_loop(const PlantSettings& p, Actuators& actuators, Controll
     rec.outcome.t = t;
     rec.outcome.step = k;
     if (cmd.status != ControllerStatus::ok) {
-      rec.outcome.status = cmd.status == ControllerStatus::singular ? RunStatus::singular : RunStatus::diverged;
+      rec.outcome.status =
+          cmd.status == ControllerStatus::singular ? RunStatus::singular : RunStatus::diverged;
       rec.outcome.message = cmd.message;
       break;
     }
     if (const auto bad = first_non_finite(cmd.thrusts); !bad.empty()) {
       rec.outcome.status = RunStatus::diverged;
-      rec.outcome.message = "controller " + controller.name() + " commanded a non-finite thrust (" + bad + ")";
+      rec.outcome.message =
+          "controller " + controller.name() + " commanded a non-finite thrust (" + bad + ")";
       break;
     }
     if (k == samples) break;

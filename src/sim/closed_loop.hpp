@@ -20,13 +20,15 @@ struct ClosedLoopSettings {
   double duration = 20.0;  // [s]
   double dt = 1e-3;        // control sample period [s]
   IntegratorSettings integrator;
-  SensorSettings sensors;                   // what the controller sees (default: the true state)
+  SensorSettings sensors;                    // what the controller sees (default: the true state)
   std::vector<WindowMetrics::Spec> windows;  // figures over parts of the run (true state)
 };
 
 /// The control samples of a run: k = 0 .. sample_count(s), at t_k = k dt (products, not sums, so
 /// the grid does not drift), the last one at the duration.
-inline long sample_count(const ClosedLoopSettings& s) { return static_cast<long>(std::llround(s.duration / s.dt)); }
+inline long sample_count(const ClosedLoopSettings& s) {
+  return static_cast<long>(std::llround(s.duration / s.dt));
+}
 inline double sample_time(long k, long samples, const ClosedLoopSettings& s) {
   return k == samples ? s.duration : static_cast<double>(k) * s.dt;
 }
@@ -36,8 +38,8 @@ const char* to_string(RunStatus s);
 
 struct RunOutcome {
   RunStatus status = RunStatus::completed;
-  double t = 0.0;     // time the run ended
-  long step = 0;      // sample index the run ended at
+  double t = 0.0;  // time the run ended
+  long step = 0;   // sample index the run ended at
   std::string message;
 };
 
@@ -52,9 +54,9 @@ class TraceSink {
 struct RunRecord {
   RunOutcome outcome;
   Controller::State final_state;
-  long samples = 0;           // control samples completed
-  long plant_steps = 0;       // CVODE internal steps over the run (all reinitialisations)
-  long plant_reinits = 0;     // restarts at input jumps
+  long samples = 0;                        // control samples completed
+  long plant_steps = 0;                    // CVODE internal steps over the run (all reinitialisations)
+  long plant_reinits = 0;                  // restarts at input jumps
   double max_quaternion_norm_error = 0.0;  // CvodePlant::max_quaternion_norm_error at the end
   SaturationStats saturation;
   FlightMetrics metrics;
@@ -66,9 +68,11 @@ struct RunRecord {
 /// thrusts u1_cmd..u6_cmd; then, with non-ideal sensors, the reading the controller got (x_meas ..
 /// q3_meas); then, with a disturbance, its force (world frame) and torque (body frame) over the
 /// sample (dist_fx .. dist_tz); then the controller's own columns.
-TraceSchema trace_schema(const Controller& controller, const SensorSettings& sensors = {}, bool disturbance = false);
+TraceSchema trace_schema(const Controller& controller, const SensorSettings& sensors = {},
+                         bool disturbance = false);
 /// The same from the controller's own columns (as a specification gives them before it is built).
-TraceSchema trace_schema(const TraceSchema& controller_columns, const SensorSettings& sensors, bool disturbance);
+TraceSchema trace_schema(const TraceSchema& controller_columns, const SensorSettings& sensors,
+                         bool disturbance);
 
 /// The trace name of the first non-finite commanded thrust ("u3_cmd"), "" when all are finite.
 /// The loop ends a run as diverged on one.

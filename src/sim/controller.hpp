@@ -27,16 +27,16 @@ using Report = std::vector<ReportEntry>;
 /// across a controller switch), each over [from, to) of the run.
 struct ControllerPhase {
   std::string name;
-  Report figures;                                // the method's own figures (none for open loop)
+  Report figures;                                  // the method's own figures (none for open loop)
   const std::vector<double>* update_us = nullptr;  // the time of each timed update [us], if timed
-  std::optional<double> from;                    // none: the run ended before this phase began
-  std::optional<double> to;                      // none: it flew to the end of the run
+  std::optional<double> from;                      // none: the run ended before this phase began
+  std::optional<double> to;                        // none: it flew to the end of the run
 };
 
 /// A controller switch in flight (Sec. 5): when it happened and the commands around it.
 struct SwitchEvent {
   bool switched = false;
-  double switched_at = 0.0;        // the sample the second controller took over at [s]
+  double switched_at = 0.0;                  // the sample the second controller took over at [s]
   Thrusts command_before = Thrusts::Zero();  // the last sample before it (first controller)
   Thrusts command_after = Thrusts::Zero();   // the first sample after it (second controller)
 };
@@ -46,7 +46,7 @@ enum class ControllerStatus { ok, diverged, singular };
 struct ControlOutput {
   Thrusts thrusts = Thrusts::Zero();  // commanded thrusts of all six rotors [N]
   ControllerStatus status = ControllerStatus::ok;
-  std::string message;                // why, when status is not ok
+  std::string message;  // why, when status is not ok
 };
 
 class Controller {

@@ -52,7 +52,8 @@ double NormalNoise::operator()() {
   return r * std::cos(a);
 }
 
-Sensors::Sensors(const SensorSettings& settings, double dt) : settings_(settings), dt_(dt), noise_(settings.seed) {
+Sensors::Sensors(const SensorSettings& settings, double dt)
+    : settings_(settings), dt_(dt), noise_(settings.seed) {
   double longest = dt;
   for (const SensorChannel* c : {&settings.position, &settings.attitude, &settings.body_rates}) {
     if (c->rate > 0.0) longest = std::max(longest, 1.0 / c->rate);

@@ -10,10 +10,9 @@
 #include <cstdint>
 #include <limits>
 #include <string>
-
-#include "model/named_enum.hpp"
 #include <vector>
 
+#include "model/named_enum.hpp"
 #include "model/quaternion_model.hpp"
 
 namespace hexmpc::sim {
@@ -26,7 +25,9 @@ struct SensorChannel {
   // roll and pitch only).
   std::array<double, 3> bias{};
   double saturation = std::numeric_limits<double>::infinity();
-  bool limited() const { return bias[0] != 0.0 || bias[1] != 0.0 || bias[2] != 0.0 || std::isfinite(saturation); }
+  bool limited() const {
+    return bias[0] != 0.0 || bias[1] != 0.0 || bias[2] != 0.0 || std::isfinite(saturation);
+  }
 };
 
 enum class VelocitySource {
@@ -35,17 +36,18 @@ enum class VelocitySource {
 };
 /// Their scenario names (/sensors/velocity/source).
 inline constexpr NameTable<VelocitySource, 2> kVelocitySourceNames{
-    {{VelocitySource::true_state, "true_state"}, {VelocitySource::position_difference, "position_difference"}}};
+    {{VelocitySource::true_state, "true_state"},
+     {VelocitySource::position_difference, "position_difference"}}};
 
 struct SensorSettings {
-  bool ideal = true;  // the controller sees the true state; everything below is ignored
-  SensorChannel position;    // [m]
+  bool ideal = true;       // the controller sees the true state; everything below is ignored
+  SensorChannel position;  // [m]
   VelocitySource velocity = VelocitySource::true_state;  // as /sensors/velocity/source
   double velocity_noise_std = 0.0;  // [m/s], true_state only (a difference carries the position noise)
-  SensorChannel attitude;    // noise on roll, pitch and yaw [rad], before the conversion (A.7)
-  SensorChannel body_rates;  // [rad/s]
-  double delay = 0.0;        // every reading is this old when the controller gets it [s]
-  std::uint64_t seed = 1;    // of the noise; the same seed gives the same noise
+  SensorChannel attitude;           // noise on roll, pitch and yaw [rad], before the conversion (A.7)
+  SensorChannel body_rates;         // [rad/s]
+  double delay = 0.0;               // every reading is this old when the controller gets it [s]
+  std::uint64_t seed = 1;           // of the noise; the same seed gives the same noise
 };
 
 /// Deterministic normal deviates: splitmix64-seeded xoshiro256** and the Box-Muller transform,
@@ -77,7 +79,6 @@ class Sensors {
   /// increasing t. Before the first sample of a channel exists (t < delay), the channel reads
   /// the state at t = 0, and a differenced velocity reads the initial velocity.
   const State& measure(double t, const State& x);
-
 
  private:
   struct Sample {

@@ -9,14 +9,15 @@
 #include <string>
 #include <vector>
 
-#include "sim/controller.hpp"
 #include "model/types.hpp"
+#include "sim/controller.hpp"
 
 namespace hexmpc::sim {
 
 class SwitchingController final : public Controller {
  public:
-  SwitchingController(std::unique_ptr<Controller> first, std::unique_ptr<Controller> second, double switch_time)
+  SwitchingController(std::unique_ptr<Controller> first, std::unique_ptr<Controller> second,
+                      double switch_time)
       : first_(std::move(first)), second_(std::move(second)), switch_time_(switch_time) {
     if (column_names(first_->trace_columns()) != column_names(second_->trace_columns())) {
       throw std::invalid_argument("controllers of a switch must log the same trace columns");
@@ -84,7 +85,8 @@ class SwitchingController final : public Controller {
   double switch_time_;
   bool switched_ = false;
   double switched_at_ = 0.0;
-  Thrusts last_command_ = Thrusts::Zero(), command_before_switch_ = Thrusts::Zero(), command_at_switch_ = Thrusts::Zero();
+  Thrusts last_command_ = Thrusts::Zero(), command_before_switch_ = Thrusts::Zero(),
+          command_at_switch_ = Thrusts::Zero();
 };
 
 }  // namespace hexmpc::sim

@@ -39,7 +39,9 @@ std::vector<std::string> column_names(const TraceSchema& schema) {
   return names;
 }
 
-void append(TraceSchema& schema, const TraceSchema& columns) { schema.insert(schema.end(), columns.begin(), columns.end()); }
+void append(TraceSchema& schema, const TraceSchema& columns) {
+  schema.insert(schema.end(), columns.begin(), columns.end());
+}
 
 TraceSchema clock_columns() { return {{"t", "s", "clock"}}; }
 
@@ -75,8 +77,8 @@ void RowCursor::overflow() const {
 }
 
 void RowCursor::underflow() const {
-  throw std::logic_error("trace row: " + std::to_string(at_) + " values written for " + std::to_string(size_) +
-                         " columns of the schema");
+  throw std::logic_error("trace row: " + std::to_string(at_) + " values written for " +
+                         std::to_string(size_) + " columns of the schema");
 }
 
 }  // namespace hexmpc::sim

@@ -30,9 +30,9 @@ void append(TraceSchema& schema, const TraceSchema& columns);
 /// ZYX Euler angles (A.8)-(A.10); the rotors' thrusts over [t_k, t_k+1) (u1..u6); the command
 /// (u1_cmd..u6_cmd); with non-ideal sensors, the reading the controller got; with a disturbance,
 /// its force (world frame) and torque (body frame) over the sample; then the controller's own.
-TraceSchema clock_columns();        // t
-TraceSchema plant_state_columns();  // x .. q3, roll, pitch, yaw
-TraceSchema rotor_columns();        // u1..u6 (actuators), u1_cmd..u6_cmd (controller)
+TraceSchema clock_columns();                                // t
+TraceSchema plant_state_columns();                          // x .. q3, roll, pitch, yaw
+TraceSchema rotor_columns();                                // u1..u6 (actuators), u1_cmd..u6_cmd (controller)
 TraceSchema sensor_columns(const SensorSettings& sensors);  // x_meas .. q3_meas, or none
 TraceSchema disturbance_columns(bool active);               // dist_fx .. dist_tz, or none
 

@@ -37,13 +37,13 @@ inline constexpr NameTable<Shooting, 2> kShootingNames{
 // The scenario's /controller settings; each is documented once, on its field in
 // io/scenario_fields_controller.hpp (configs/README.md's table is generated from there).
 struct SolverSettings {
-  int N = 50;              // grid points on the horizon (Table 5)
-  double Tf = 1.0;         // final horizon length T_f of (16) [s]
-  double alpha = 0.5;      // alpha of (16) [1/s]
-  double zeta = 1000.0;    // stabilisation of the continuation (14) [1/s]
-  int kmax = 5;            // GMRES iterations per update (Table 5)
-  double dt = 0.001;       // sampling period: U(t + dt) = U(t) + U_dot dt [s]
-  double fd_step = 1e-8;   // h of the forward-difference products (not given by the paper)
+  int N = 50;                       // grid points on the horizon (Table 5)
+  double Tf = 1.0;                  // final horizon length T_f of (16) [s]
+  double alpha = 0.5;               // alpha of (16) [1/s]
+  double zeta = 1000.0;             // stabilisation of the continuation (14) [1/s]
+  int kmax = 5;                     // GMRES iterations per update (Table 5)
+  double dt = 0.001;                // sampling period: U(t + dt) = U(t) + U_dot dt [s]
+  double fd_step = 1e-8;            // h of the forward-difference products (not given by the paper)
   double newton_tolerance = 1e-10;  // ||residual of (17)||_2 at which the start-up stops
   int newton_max_iterations = 50;
   double residual_limit = 1e3;  // ||F||_2 above this: the update reports residual_limit

@@ -21,8 +21,8 @@ struct BadCase {
   std::string expected;  // a fragment of what the message says was expected
   int exit = 2;
   int validate_exit = 2;
-  std::string out;       // "" : a fresh scratch directory
-  std::string names;     // "" : the scenario file
+  std::string out;    // "" : a fresh scratch directory
+  std::string names;  // "" : the scenario file
   bool absent = false;
   std::string set;  // "" : no --set
 };
@@ -49,7 +49,8 @@ std::vector<BadCase> load_bad_cases() {
 }
 
 // A valid base to break in one place each.
-const char* kBase = R"({"failure": {"case": 1}, "controller": {"type": "open_loop"}, "simulation": {"duration": 0.01}})";
+const char* kBase =
+    R"({"failure": {"case": 1}, "controller": {"type": "open_loop"}, "simulation": {"duration": 0.01}})";
 
 class ScenarioValidation : public ::testing::TestWithParam<BadCase> {};
 
@@ -88,7 +89,9 @@ TEST_P(ScenarioValidation, NamesPathExitsTwoWritesNothing) {
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryError, ScenarioValidation, ::testing::ValuesIn(load_bad_cases()),
-                         [](const auto& info) { return info.param.name.substr(0, info.param.name.find('.')); });
+                         [](const auto& info) {
+                           return info.param.name.substr(0, info.param.name.find('.'));
+                         });
 
 TEST(ScenarioValidationBase, EveryHostileFileIsInTheManifest) {
   std::set<std::string> listed, present;
@@ -111,7 +114,8 @@ TEST(ScenarioValidationBase, TheBaseIsValid) {
 TEST(ScenarioValidationBase, SetOverrideIsValidatedLikeTheFile) {
   const auto dir = scratch_dir();
   write_file(dir / "base.json", kBase);
-  CliResult r = run_cli({"run", (dir / "base.json").string(), "--out", (dir / "out").string(), "--set", "/airframe/mass=-2"});
+  CliResult r = run_cli(
+      {"run", (dir / "base.json").string(), "--out", (dir / "out").string(), "--set", "/airframe/mass=-2"});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("/airframe/mass: expected a mass > 0"), std::string::npos) << r.err;
   r = run_cli({"validate", (dir / "base.json").string(), "--set", "/simulation/durationn=2"});

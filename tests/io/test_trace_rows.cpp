@@ -1,10 +1,10 @@
 // The rows a trace keeps (/output/trace_every): the CSV file and the in-memory trace of the Python
 // module keep the same ones, and run_scenario fills both from one run.
-#include <fstream>
-#include <sstream>
+#include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <gtest/gtest.h>
+#include <fstream>
+#include <sstream>
 
 #include "io/run_scenario.hpp"
 #include "io/trace_csv.hpp"
@@ -32,7 +32,7 @@ std::vector<double> kept_times(int every, int rows) {
 
 TEST(TraceRows, EveryKthRowAndAlwaysTheLast) {
   EXPECT_EQ(kept_times(1, 4), (std::vector<double>{0, 1, 2, 3}));
-  EXPECT_EQ(kept_times(3, 10), (std::vector<double>{0, 3, 6, 9}));     // the last row is a kept one
+  EXPECT_EQ(kept_times(3, 10), (std::vector<double>{0, 3, 6, 9}));      // the last row is a kept one
   EXPECT_EQ(kept_times(3, 11), (std::vector<double>{0, 3, 6, 9, 10}));  // the held last row added
   EXPECT_EQ(kept_times(5, 1), (std::vector<double>{0}));
 }
@@ -40,7 +40,8 @@ TEST(TraceRows, EveryKthRowAndAlwaysTheLast) {
 TEST(TraceRows, MemoryTraceIsTheCsvTrace) {
   Scenario s = load_scenario(std::filesystem::path(HEXMPC_SOURCE_DIR) / "configs/recommended/case1.json",
                              {"/simulation/duration=0.05", "/output/trace_every=4"});
-  const auto dir = std::filesystem::temp_directory_path() / ("hexmpc_test_trace_rows_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("hexmpc_test_trace_rows_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   TraceBuffer memory(s.output.trace_every);
   RunOptions opt;

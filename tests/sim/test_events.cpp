@@ -85,7 +85,7 @@ TEST(WindowMetrics, MeasureDropTiltAndFirstCrossingsInsideTheWindowOnly) {
   for (int k = 0; k <= 300; ++k) {
     const double t = k * 0.01;
     x[2] = t <= 1.0 ? 0.0 : -(t - 1.0);  // falls at 1 m/s from t = 1
-    x[0] = t;                             // drifts in x
+    x[0] = t;                            // drifts in x
     w.add(t, x);
   }
   EXPECT_TRUE(w.complete(0.01));

@@ -128,8 +128,8 @@ TEST(Sensors, NoiseHasTheGivenStandardDeviationAndIsSeeded) {
       const State m = s.measure(t, truth(t));
       State err = m - truth(t);
       // Attitude noise: roll, pitch, yaw errors of the reading.
-      const Vec3 de = model::quaternion_to_euler(m.segment<4>(9)) -
-                      model::quaternion_to_euler(truth(t).segment<4>(9));
+      const Vec3 de =
+          model::quaternion_to_euler(m.segment<4>(9)) - model::quaternion_to_euler(truth(t).segment<4>(9));
       for (int i = 0; i < 3; ++i) err[9 + i] = std::remainder(de[i], 2 * 3.14159265358979323846);
       e.push_back(err);
     }

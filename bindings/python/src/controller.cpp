@@ -12,8 +12,8 @@
 #include <sstream>
 
 #include "common.hpp"
-#include "io/resource_limits.hpp"
 #include "io/controller_factory.hpp"
+#include "io/resource_limits.hpp"
 #include "sim/actuators.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/disturbances.hpp"
@@ -28,9 +28,12 @@ using State = sim::Controller::State;
 
 const char* status_name(sim::ControllerStatus s) {
   switch (s) {
-    case sim::ControllerStatus::ok: return "ok";
-    case sim::ControllerStatus::diverged: return "diverged";
-    case sim::ControllerStatus::singular: return "singular";
+    case sim::ControllerStatus::ok:
+      return "ok";
+    case sim::ControllerStatus::diverged:
+      return "diverged";
+    case sim::ControllerStatus::singular:
+      return "singular";
   }
   return "unknown";
 }
@@ -54,7 +57,8 @@ std::string at_time(double t) {
 /// The scenario's controller, one sample at a time (Algorithm 1).
 class Controller {
  public:
-  Controller(const py::object& scenario, const py::object& set, bool allow_large) : s_(load_scenario(scenario, set)) {
+  Controller(const py::object& scenario, const py::object& set, bool allow_large)
+      : s_(load_scenario(scenario, set)) {
     io::require_within_limits(s_, false, allow_large);
     const io::RunPlan plan = io::resolve_run(s_);  // as `hexmpc run` resolves it
     for (const auto& w : plan.warnings) warn(s_.source + ": " + w);
@@ -74,9 +78,12 @@ class Controller {
   /// The command for the sample starting at t from the measured state x (steps 2-4).
   Thrusts update(double t, const State& x) {
     const auto lock = claim(busy_, "Controller.update");
-    if (!started_) throw py::value_error("Controller.update before Controller.reset(t0, x0), which runs the start-up solve");
+    if (!started_)
+      throw py::value_error(
+          "Controller.update before Controller.reset(t0, x0), which runs the start-up solve");
     if (!(t > t_)) {
-      throw py::value_error("Controller.update: " + at_time(t) + " is not after the last sample's " + at_time(t_));
+      throw py::value_error("Controller.update: " + at_time(t) + " is not after the last sample's " +
+                            at_time(t_));
     }
     return step(t, x);
   }
@@ -189,7 +196,8 @@ class Plant {
   State measure() {
     const auto lock = claim(busy_, "Plant.measure");
     if (measured_ && !vehicle_.loop.sensors.ideal) {
-      throw py::value_error("Plant.measure: already measured at this sample (the sensors draw their noise once per sample)");
+      throw py::value_error(
+          "Plant.measure: already measured at this sample (the sensors draw their noise once per sample)");
     }
     measured_ = true;
     return sensors_->measure(t(), state_);
@@ -204,7 +212,8 @@ class Plant {
       throw py::value_error("Plant.step: a non-finite command (" + bad + ")");
     }
     if (!measured_ && !vehicle_.loop.sensors.ideal) {
-      throw py::value_error("Plant.step: call Plant.measure() first at every sample (the sensors keep a history)");
+      throw py::value_error(
+          "Plant.step: call Plant.measure() first at every sample (the sensors keep a history)");
     }
     if (!measured_) sensors_->measure(t(), state_);  // ideal: the history all the same
     applied_ = actuators_->apply(t(), command);
@@ -259,30 +268,41 @@ void bind_controller(py::module_& m) {
 x is the 13-element state [x y z vx vy vz wx wy wz q0 q1 q2 q3] of (8), whatever the controller's
 attitude model. It is the same solver `hexmpc run` flies. A failed update, or a non-finite
 command, raises NumericalError.)")
-      .def(py::init<const py::object&, const py::object&, bool>(), py::arg("scenario"), py::arg("set") = py::none(),
-           py::arg("allow_large") = false)
+      .def(py::init<const py::object&, const py::object&, bool>(), py::arg("scenario"),
+           py::arg("set") = py::none(), py::arg("allow_large") = false)
       .def("reset", &Controller::reset, py::arg("t0"), py::arg("x0"),
            "A fresh controller: the start-up solve at t0 from x0; returns the six thrusts [N]")
       .def("update", &Controller::update, py::arg("t"), py::arg("x"),
-           "The six commanded thrusts [N] for the sample starting at t, from the measured state x (one C/GMRES update)")
+           "The six commanded thrusts [N] for the sample starting at t, from the measured state x (one "
+           "C/GMRES update)")
       .def_property_readonly("name", &Controller::name)
-      .def_property_readonly("dt", [](const Controller& c) { return c.scenario().controller.dt; },
-                             "The control sample period [s] the solver advances by at every update")
+      .def_property_readonly(
+          "dt", [](const Controller& c) { return c.scenario().controller.dt; },
+          "The control sample period [s] the solver advances by at every update")
       .def_property_readonly("t", &Controller::t, "The last sample's time [s]")
-      .def_property_readonly("thrusts", [](const Controller& c) { return Thrusts(c.last().thrusts); }, "The last command [N]")
-      .def_property_readonly("status", [](const Controller& c) { return c.started() ? status_name(c.last().status) : "not_started"; },
-                             "ok, diverged or singular (the last update); not_started before reset")
+      .def_property_readonly(
+          "thrusts", [](const Controller& c) { return Thrusts(c.last().thrusts); }, "The last command [N]")
+      .def_property_readonly(
+          "status",
+          [](const Controller& c) { return c.started() ? status_name(c.last().status) : "not_started"; },
+          "ok, diverged or singular (the last update); not_started before reset")
       .def_property_readonly("message", [](const Controller& c) { return c.last().message; })
-      .def_property_readonly("opt_error", [](const Controller& c) { return c.extra("opt_error"); },
-                             "||F|| of the last update (the trace's opt_error), None for an open-loop controller")
-      .def_property_readonly("update_us", [](const Controller& c) { return c.extra("update_us"); },
-                             "The last update's solve time [us] (the trace's update_us)")
-      .def_property_readonly("dummies", &Controller::dummies, "The six dummy inputs of (19) at the last update, or None")
-      .def_property_readonly("extras", &Controller::extras, "Every column the controller adds to the trace, for the last update")
-      .def_property_readonly("scenario", [](const Controller& c) { return pyjson::from_json(c.scenario().resolved); },
-                             "The resolved scenario (a dict)");
+      .def_property_readonly(
+          "opt_error", [](const Controller& c) { return c.extra("opt_error"); },
+          "||F|| of the last update (the trace's opt_error), None for an open-loop controller")
+      .def_property_readonly(
+          "update_us", [](const Controller& c) { return c.extra("update_us"); },
+          "The last update's solve time [us] (the trace's update_us)")
+      .def_property_readonly("dummies", &Controller::dummies,
+                             "The six dummy inputs of (19) at the last update, or None")
+      .def_property_readonly("extras", &Controller::extras,
+                             "Every column the controller adds to the trace, for the last update")
+      .def_property_readonly(
+          "scenario", [](const Controller& c) { return pyjson::from_json(c.scenario().resolved); },
+          "The resolved scenario (a dict)");
 
-  py::class_<Plant>(m, "Plant", R"(The scenario's true vehicle (/plant, integrated by CVODE), with the actuators'
+  py::class_<Plant>(m, "Plant",
+                    R"(The scenario's true vehicle (/plant, integrated by CVODE), with the actuators'
 saturation, the sensors and the disturbances, one control sample at a time, as `hexmpc run` flies it.
 
     p = hexmpc.Plant(scenario)
@@ -291,24 +311,32 @@ saturation, the sensors and the disturbances, one control sample at a time, as `
         p.step(u)                          # to t + dt; returns the true state)")
       .def(py::init<const py::object&, const py::object&, const std::optional<State>&>(), py::arg("scenario"),
            py::arg("set") = py::none(), py::arg("x0") = py::none())
-      .def("reset", &Plant::reset, py::arg("x0") = py::none(), "Back to t = 0 at x0 (default: the scenario's); returns the state")
-      .def("measure", &Plant::measure, "The sensors' reading at this sample (the true state with ideal sensors)")
+      .def("reset", &Plant::reset, py::arg("x0") = py::none(),
+           "Back to t = 0 at x0 (default: the scenario's); returns the state")
+      .def("measure", &Plant::measure,
+           "The sensors' reading at this sample (the true state with ideal sensors)")
       .def("step", &Plant::step, py::arg("command"),
-           "Applies the six commanded thrusts through the actuators, integrates to the next sample, returns the true state")
+           "Applies the six commanded thrusts through the actuators, integrates to the next sample, returns "
+           "the true state")
       .def_property_readonly("t", &Plant::t, "The current sample time t_k = k dt [s]")
       .def_property_readonly("k", &Plant::k, "The current sample index")
       .def_property_readonly("dt", [](const Plant& p) { return p.scenario().simulation.dt; })
       .def_property_readonly("duration", [](const Plant& p) { return p.scenario().simulation.duration; })
       .def_property_readonly("done", &Plant::done, "The scenario's duration is reached")
-      .def_property_readonly("state", [](const Plant& p) { return State(p.state()); }, "The true state (13)")
-      .def_property_readonly("applied", [](const Plant& p) { return Thrusts(p.applied()); },
-                             "The rotors' set-points of the last step: the command clipped, stopped rotors at their thrust")
-      .def_property_readonly("thrusts", [](const Plant& p) { return Thrusts(p.thrusts()); },
-                             "What the rotors produce now (at t) for the last set-points (efficiency, rotor lag)")
-      .def_property_readonly("disturbance_force", [](const Plant& p) { return Vec3(p.force()); },
-                             "The last step's external force (world frame) [N]")
-      .def_property_readonly("disturbance_torque", [](const Plant& p) { return Vec3(p.torque()); },
-                             "The last step's external torque (body frame) [N m]")
+      .def_property_readonly(
+          "state", [](const Plant& p) { return State(p.state()); }, "The true state (13)")
+      .def_property_readonly(
+          "applied", [](const Plant& p) { return Thrusts(p.applied()); },
+          "The rotors' set-points of the last step: the command clipped, stopped rotors at their thrust")
+      .def_property_readonly(
+          "thrusts", [](const Plant& p) { return Thrusts(p.thrusts()); },
+          "What the rotors produce now (at t) for the last set-points (efficiency, rotor lag)")
+      .def_property_readonly(
+          "disturbance_force", [](const Plant& p) { return Vec3(p.force()); },
+          "The last step's external force (world frame) [N]")
+      .def_property_readonly(
+          "disturbance_torque", [](const Plant& p) { return Vec3(p.torque()); },
+          "The last step's external torque (body frame) [N m]")
       .def_property_readonly("integrator_steps", &Plant::integrator_steps, "CVODE's internal steps so far")
       .def_property_readonly("saturated_samples", &Plant::saturated_samples,
                              "Steps in which the actuators clipped a working rotor's command");

@@ -6,9 +6,9 @@
 #include <sstream>
 
 #include "common.hpp"
-#include "io/resource_limits.hpp"
 #include "io/equilibrium_request.hpp"
 #include "io/errors.hpp"
+#include "io/resource_limits.hpp"
 #include "io/run_scenario.hpp"
 
 namespace hexmpc::python {
@@ -44,14 +44,16 @@ py::dict column_table(const RunResult& r, std::string sim::TraceColumn::*field) 
 }
 
 void require_trace(const RunResult& r) {
-  if (!r.trace) throw py::value_error("this run kept no trace (hexmpc.run(..., trace=False), or /output/trace is false)");
+  if (!r.trace)
+    throw py::value_error("this run kept no trace (hexmpc.run(..., trace=False), or /output/trace is false)");
 }
 
 /// The rows x columns trace, a read-only view of the run's own buffer (no copy).
 py::array trace_array(const py::object& self) {
   const RunResult& r = self.cast<const RunResult&>();
   require_trace(r);
-  const auto rows = static_cast<py::ssize_t>(r.trace->rows()), cols = static_cast<py::ssize_t>(r.trace->columns().size());
+  const auto rows = static_cast<py::ssize_t>(r.trace->rows()),
+             cols = static_cast<py::ssize_t>(r.trace->columns().size());
   const auto d = static_cast<py::ssize_t>(sizeof(double));
   py::array a(py::dtype::of<double>(), {rows, cols}, {cols * d, d}, r.trace->values().data(), self);
   a.attr("flags").attr("writeable") = false;
@@ -71,8 +73,8 @@ py::dict trace_columns(const py::object& self) {
   return out;
 }
 
-std::shared_ptr<RunResult> run(const py::object& scenario, const py::object& set, bool trace, const py::object& out,
-                               bool check, bool allow_large) {
+std::shared_ptr<RunResult> run(const py::object& scenario, const py::object& set, bool trace,
+                               const py::object& out, bool check, bool allow_large) {
   const io::Scenario s = load_scenario(scenario, set);
   io::require_within_limits(s, trace, allow_large);
   io::RunOptions opt;
@@ -85,8 +87,8 @@ std::shared_ptr<RunResult> run(const py::object& scenario, const py::object& set
   opt.write_trace = trace;
   if (trace && s.output.trace) {
     const long rows = sim::sample_count(s.simulation) + 1;
-    result->trace = std::make_shared<io::TraceBuffer>(s.output.trace_every,
-                                                      static_cast<std::size_t>(rows / s.output.trace_every + 2));
+    result->trace = std::make_shared<io::TraceBuffer>(
+        s.output.trace_every, static_cast<std::size_t>(rows / s.output.trace_every + 2));
     opt.memory_trace = result->trace.get();
   }
   // The run touches no Python object; Ctrl-C stops it after the sample in flight.
@@ -107,7 +109,8 @@ std::shared_ptr<RunResult> run(const py::object& scenario, const py::object& set
     if (rep.status == io::RunVerdict::diverged || rep.status == io::RunVerdict::singular) {
       raise_with_result(errors().numerical, what.str(), py::cast(result));
     }
-    if (rep.status == io::RunVerdict::integrator_failed) raise_with_result(errors().integrator, what.str(), py::cast(result));
+    if (rep.status == io::RunVerdict::integrator_failed)
+      raise_with_result(errors().integrator, what.str(), py::cast(result));
   }
   return result;
 }
@@ -120,12 +123,15 @@ py::object validate(const py::object& scenario, const py::object& set, bool trac
 }
 
 py::object equilibrium(std::optional<int> failure_case, std::optional<std::vector<int>> stopped,
-                       const py::object& airframe, std::optional<double> u_max, const std::string& drag, int starts) {
+                       const py::object& airframe, std::optional<double> u_max, const std::string& drag,
+                       int starts) {
   io::EquilibriumRequest q;
   q.failure_case = failure_case;
   q.stopped = std::move(stopped);
-  if (py::isinstance<py::dict>(airframe)) q.airframe = to_document(airframe, "<airframe>");
-  else if (!airframe.is_none()) q.airframe_file = fspath(airframe);
+  if (py::isinstance<py::dict>(airframe))
+    q.airframe = to_document(airframe, "<airframe>");
+  else if (!airframe.is_none())
+    q.airframe_file = fspath(airframe);
   q.u_max = u_max;
   q.drag = drag;
   q.starts = starts;
@@ -148,25 +154,32 @@ void bind_run(py::module_& m) {
   py::class_<RunResult, std::shared_ptr<RunResult>>(m, "RunResult",
                                                     "One finished run: what `hexmpc run` writes, in memory.")
       .def_readonly("name", &RunResult::name, "The scenario's name")
-      .def_readonly("status", &RunResult::status,
-                    "The summary's status: recovered, not_recovered, completed, lost_control, diverged, singular, "
-                    "integrator_failed ...")
+      .def_readonly(
+          "status", &RunResult::status,
+          "The summary's status: recovered, not_recovered, completed, lost_control, diverged, singular, "
+          "integrator_failed ...")
       .def_readonly("message", &RunResult::message, "Why the run ended early ('' when it did not)")
       .def_readonly("summary", &RunResult::summary, "summary.json as a dict")
       .def_readonly("warnings", &RunResult::warnings, "The scenario's feasibility warnings")
-      .def_readonly("out_dir", &RunResult::out_dir, "Where trace.csv and summary.json were written (None: nowhere)")
-      .def_property_readonly("columns", &column_names, "The trace's column names (summary['trace']['columns'])")
+      .def_readonly("out_dir", &RunResult::out_dir,
+                    "Where trace.csv and summary.json were written (None: nowhere)")
+      .def_property_readonly("columns", &column_names,
+                             "The trace's column names (summary['trace']['columns'])")
       .def_property_readonly(
           "units", [](const RunResult& r) { return column_table(r, &sim::TraceColumn::unit); },
           "Each trace column's unit, as {column: unit} ('' for a pure number; the producers' schema)")
       .def_property_readonly(
           "sources", [](const RunResult& r) { return column_table(r, &sim::TraceColumn::source); },
-          "Which producer writes each trace column: clock, plant, actuators, controller, sensors, disturbances")
-      .def_property_readonly("trace", &trace_columns,
-                             "The trace as {column name: 1-D numpy array}: read-only views of one buffer, no copy")
-      .def_property_readonly("trace_array", &trace_array, "The trace as one read-only rows x columns numpy array (no copy)")
+          "Which producer writes each trace column: clock, plant, actuators, controller, sensors, "
+          "disturbances")
+      .def_property_readonly(
+          "trace", &trace_columns,
+          "The trace as {column name: 1-D numpy array}: read-only views of one buffer, no copy")
+      .def_property_readonly("trace_array", &trace_array,
+                             "The trace as one read-only rows x columns numpy array (no copy)")
       .def("__repr__", [](const RunResult& r) {
-        return "<hexmpc.RunResult " + r.name + ": " + r.status + (r.trace ? ", " + std::to_string(r.trace->rows()) + " trace rows" : "") + ">";
+        return "<hexmpc.RunResult " + r.name + ": " + r.status +
+               (r.trace ? ", " + std::to_string(r.trace->rows()) + " trace rows" : "") + ">";
       });
 
   m.def("run", &run, py::arg("scenario"), py::arg("set") = py::none(), py::arg("trace") = true,
@@ -187,10 +200,11 @@ The GIL is released during the run, so runs in threads fly in parallel.)");
         py::arg("allow_large") = false,
         "Checks a scenario as `hexmpc validate` does and returns the resolved scenario (every default filled "
         "in) as a dict, as `validate --print` prints it. Raises InputError.");
-  m.def("equilibrium", &equilibrium, py::kw_only(), py::arg("case") = py::none(), py::arg("stopped") = py::none(),
-        py::arg("airframe") = py::none(), py::arg("u_max") = py::none(), py::arg("drag") = "omega3",
-        py::arg("starts") = equilibrium::Settings{}.starts,
-        R"(The dynamic equilibrium of Appendix B, as `hexmpc equilibrium --json`: returns its report as a dict.
+  m.def(
+      "equilibrium", &equilibrium, py::kw_only(), py::arg("case") = py::none(),
+      py::arg("stopped") = py::none(), py::arg("airframe") = py::none(), py::arg("u_max") = py::none(),
+      py::arg("drag") = "omega3", py::arg("starts") = equilibrium::Settings{}.starts,
+      R"(The dynamic equilibrium of Appendix B, as `hexmpc equilibrium --json`: returns its report as a dict.
 
 case: paper case 0..7, or stopped: the stopped rotors, e.g. [1, 6] (exactly one of the two).
 airframe: an airframe file or dict (/airframe's keys); u_max: the upper thrust bound [N]
