@@ -43,8 +43,8 @@ std::string format_bytes(double bytes) {
   return buf;
 }
 
-std::string check_run(const Scenario& s, const ResourceEstimate& e, const ResourceLimits& limits,
-                      bool allow_large) {
+std::string check_run(const Scenario& /*the estimate carries what the messages name*/,
+                      const ResourceEstimate& e, const ResourceLimits& limits, bool allow_large) {
   char samples[64];
   std::snprintf(samples, sizeof samples, "%.4g", e.samples);
   if (!(e.samples <= kMaxSamples)) {
