@@ -69,6 +69,123 @@ void set_value(json& doc, const std::string& pointer, const json& value, const S
   io::apply_override(doc, pointer, value, src.file);
 }
 
+// The parameter columns of results.csv: scenario (several scenarios), case (if "cases"), each grid
+// axis, and each random axis (one column per number of a vector axis, "name/i").
+std::vector<std::string> parameter_columns(const SweepSpec& spec) {
+  std::vector<std::string> columns;
+  if (spec.scenario_axis) columns.push_back("scenario");
+  if (!spec.cases.empty()) columns.push_back("case");
+  for (const auto& a : spec.grid) columns.push_back(a.name);
+  for (const auto& a : spec.random) {
+    if (a.width() == 1)
+      columns.push_back(a.name);
+    else
+      for (int i = 0; i < a.width(); ++i) columns.push_back(a.name + "/" + std::to_string(i));
+  }
+  return columns;
+}
+
+// samples[k][a]: the values of random axis a in sample k.
+using Samples = std::vector<std::vector<std::vector<double>>>;
+
+// Random samples, drawn once and shared by every scenario, case and grid point.
+Samples draw_samples(const SweepSpec& spec) {
+  Samples samples(static_cast<std::size_t>(spec.count));
+  for (std::size_t a = 0; a < spec.random.size(); ++a) {
+    try {
+      for (std::size_t k = 0; k < samples.size(); ++k)
+        samples[k].push_back(random_sample(spec.random[a], spec.seed, a, k));
+    } catch (const InputError& err) {
+      throw InputError(spec.file, "/random/axes/" + std::to_string(a), err.message());
+    }
+  }
+  return samples;
+}
+
+// One point of the expansion: a scenario, a case (0: none), a grid point and a random sample.
+struct Point {
+  const ScenarioSource& src;
+  int c;
+  std::size_t g;
+  std::size_t k;
+};
+
+// Sets the values of grid point g (the last axis varies fastest); `where` gets "name=value" of each.
+void apply_grid_point(RunSpec& run, std::string& where, const SweepSpec& spec, const Point& pt) {
+  std::size_t rest = pt.g;
+  std::vector<std::size_t> pick(spec.grid.size());
+  for (std::size_t a = spec.grid.size(); a-- > 0;) {  // the last axis varies fastest
+    pick[a] = rest % spec.grid[a].values.size();
+    rest /= spec.grid[a].values.size();
+  }
+  for (std::size_t a = 0; a < spec.grid.size(); ++a) {
+    const json& v = spec.grid[a].values[pick[a]];
+    for (const auto& p : spec.grid[a].pointers) set_value(run.doc, p, v, pt.src);
+    run.parameters.push_back(cell(v));
+    where += " " + spec.grid[a].name + "=" + v.dump();
+  }
+}
+
+// Sets the values of random sample k (a number, or an array for a vector axis).
+void apply_random_sample(RunSpec& run, const SweepSpec& spec, const Point& pt, const Samples& samples) {
+  for (std::size_t a = 0; a < spec.random.size() && spec.count > 0; ++a) {
+    const auto& vals = samples[pt.k][a];
+    const json v = vals.size() == 1 ? json(vals[0]) : json(vals);
+    for (const auto& p : spec.random[a].pointers) set_value(run.doc, p, v, pt.src);
+    for (double x : vals) run.parameters.push_back(format_number(x));
+  }
+}
+
+// Writes the point's scenario label, case, "set" values, grid values and random values into
+// run.doc and run.parameters, and validates the document; `where` gets the swept values.
+void apply_point(RunSpec& run, std::string& where, const SweepSpec& spec, const Point& pt,
+                 const Samples& samples) {
+  if (spec.scenario_axis) run.parameters.push_back(pt.src.label);
+  if (pt.c != 0) {
+    run.doc["failure"] = {{"case", pt.c}};
+    run.parameters.push_back(std::to_string(pt.c));
+  }
+  for (const auto& [ptr, value] : spec.set) set_value(run.doc, ptr, value, pt.src);
+  apply_grid_point(run, where, spec, pt);
+  apply_random_sample(run, spec, pt, samples);
+  if (spec.count > 0) where += " sample " + std::to_string(pt.k);
+  run.scenario = io::parse_scenario(run.doc, pt.src.file, pt.src.base_dir);
+}
+
+// sensor_seed "per_run": sets /sensors/seed from the run's seed (refused for ideal sensors).
+void seed_sensors(RunSpec& run, const std::string& where, const SweepSpec& spec, const ScenarioSource& src) {
+  if (run.scenario.simulation.sensors.ideal) {
+    throw InputError(spec.file, "/sensor_seed",
+                     "\"per_run\" sets /sensors/seed, but run " + std::to_string(run.index) + " (scenario " +
+                         src.label + where + ") has ideal sensors (/sensors absent or null)");
+  }
+  // The seed comes from the id of the run as written; the run's id then names the
+  // seeded scenario, so a results.csv of the other setting is never resumed as this one.
+  run.doc["sensors"]["seed"] = per_run_sensor_seed(run.seed);
+  run.scenario = io::parse_scenario(run.doc, src.file, src.base_dir);
+  run.id = hex16(fnv1a64(run.doc.dump()));
+}
+
+// Run `index` of the expansion, at point pt: its document, validated, with its id and seed. An
+// invalid scenario is named by the run, the scenario, the case and the swept values.
+RunSpec build_run(const SweepSpec& spec, const Point& pt, const Samples& samples, std::size_t index) {
+  RunSpec run;
+  run.index = index;
+  run.doc = pt.src.doc;
+  std::string where;  // the swept values, for messages
+  try {
+    apply_point(run, where, spec, pt, samples);
+  } catch (const InputError& err) {
+    std::string ctx = "run " + std::to_string(run.index) + " (scenario " + pt.src.label;
+    if (pt.c) ctx += ", case " + std::to_string(pt.c);
+    throw InputError(spec.file, err.path(), err.message() + "; in " + ctx + where + ")");
+  }
+  run.id = hex16(fnv1a64(run.doc.dump()));
+  run.seed = run_seed(spec.seed, run.id);
+  if (spec.sensor_seed == SensorSeed::per_run) seed_sensors(run, where, spec, pt.src);
+  return run;
+}
+
 }  // namespace
 
 double count_runs(const SweepSpec& spec) {
@@ -137,26 +254,8 @@ std::vector<std::size_t> shard_indices(std::size_t runs, int k, int n) {
 
 Expansion expand(const SweepSpec& spec) {
   Expansion e;
-  if (spec.scenario_axis) e.parameter_columns.push_back("scenario");
-  if (!spec.cases.empty()) e.parameter_columns.push_back("case");
-  for (const auto& a : spec.grid) e.parameter_columns.push_back(a.name);
-  for (const auto& a : spec.random) {
-    if (a.width() == 1)
-      e.parameter_columns.push_back(a.name);
-    else
-      for (int i = 0; i < a.width(); ++i) e.parameter_columns.push_back(a.name + "/" + std::to_string(i));
-  }
-
-  // Random samples, drawn once and shared by every scenario, case and grid point.
-  std::vector<std::vector<std::vector<double>>> samples(static_cast<std::size_t>(spec.count));
-  for (std::size_t a = 0; a < spec.random.size(); ++a) {
-    try {
-      for (std::size_t k = 0; k < samples.size(); ++k)
-        samples[k].push_back(random_sample(spec.random[a], spec.seed, a, k));
-    } catch (const InputError& err) {
-      throw InputError(spec.file, "/random/axes/" + std::to_string(a), err.message());
-    }
-  }
+  e.parameter_columns = parameter_columns(spec);
+  const Samples samples = draw_samples(spec);
 
   std::size_t grid_points = 1;
   for (const auto& a : spec.grid) grid_points *= a.values.size();
@@ -168,57 +267,7 @@ Expansion expand(const SweepSpec& spec) {
     for (int c : cases) {
       for (std::size_t g = 0; g < grid_points; ++g) {
         for (std::size_t k = 0; k < random_points; ++k) {
-          RunSpec run;
-          run.index = e.runs.size();
-          run.doc = src.doc;
-          std::string where;  // the swept values, for messages
-          try {
-            if (spec.scenario_axis) run.parameters.push_back(src.label);
-            if (c != 0) {
-              run.doc["failure"] = {{"case", c}};
-              run.parameters.push_back(std::to_string(c));
-            }
-            for (const auto& [ptr, value] : spec.set) set_value(run.doc, ptr, value, src);
-            std::size_t rest = g;
-            std::vector<std::size_t> pick(spec.grid.size());
-            for (std::size_t a = spec.grid.size(); a-- > 0;) {  // the last axis varies fastest
-              pick[a] = rest % spec.grid[a].values.size();
-              rest /= spec.grid[a].values.size();
-            }
-            for (std::size_t a = 0; a < spec.grid.size(); ++a) {
-              const json& v = spec.grid[a].values[pick[a]];
-              for (const auto& p : spec.grid[a].pointers) set_value(run.doc, p, v, src);
-              run.parameters.push_back(cell(v));
-              where += " " + spec.grid[a].name + "=" + v.dump();
-            }
-            for (std::size_t a = 0; a < spec.random.size() && spec.count > 0; ++a) {
-              const auto& vals = samples[k][a];
-              const json v = vals.size() == 1 ? json(vals[0]) : json(vals);
-              for (const auto& p : spec.random[a].pointers) set_value(run.doc, p, v, src);
-              for (double x : vals) run.parameters.push_back(format_number(x));
-            }
-            if (spec.count > 0) where += " sample " + std::to_string(k);
-            run.scenario = io::parse_scenario(run.doc, src.file, src.base_dir);
-          } catch (const InputError& err) {
-            std::string ctx = "run " + std::to_string(run.index) + " (scenario " + src.label;
-            if (c) ctx += ", case " + std::to_string(c);
-            throw InputError(spec.file, err.path(), err.message() + "; in " + ctx + where + ")");
-          }
-          run.id = hex16(fnv1a64(run.doc.dump()));
-          run.seed = run_seed(spec.seed, run.id);
-          if (spec.sensor_seed == SensorSeed::per_run) {
-            if (run.scenario.simulation.sensors.ideal) {
-              throw InputError(spec.file, "/sensor_seed",
-                               "\"per_run\" sets /sensors/seed, but run " + std::to_string(run.index) +
-                                   " (scenario " + src.label + where +
-                                   ") has ideal sensors (/sensors absent or null)");
-            }
-            // The seed comes from the id of the run as written; the run's id then names the
-            // seeded scenario, so a results.csv of the other setting is never resumed as this one.
-            run.doc["sensors"]["seed"] = per_run_sensor_seed(run.seed);
-            run.scenario = io::parse_scenario(run.doc, src.file, src.base_dir);
-            run.id = hex16(fnv1a64(run.doc.dump()));
-          }
+          RunSpec run = build_run(spec, {src, c, g, k}, samples, e.runs.size());
           const auto [it, fresh] = seen.emplace(run.id, run.index);
           if (!fresh) {
             throw InputError(spec.file, "",
