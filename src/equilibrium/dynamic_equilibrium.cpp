@@ -1,13 +1,11 @@
 #include "equilibrium/dynamic_equilibrium.hpp"
 
-#include <nlopt.h>
-
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <random>
 #include <sstream>
 
+#include "equilibrium/local_solve.hpp"
 #include "model/errors.hpp"
 
 namespace hexmpc::equilibrium {
@@ -104,167 +102,10 @@ Eigen::MatrixXd EquilibriumConstraints::jacobian(const Eigen::VectorXd& z) const
 
 namespace {
 
-// Data of the NLopt callbacks. Variables x = [phi, theta, psi_dot, u_w..., s] in the spinning
-// problem, x = [u_w..., s] in the level static hover (phi = theta = psi_dot = 0).
-struct Problem {
-  const EquilibriumConstraints* c = nullptr;
-  bool level_static = false;
-  double u_mean = 0;
-  int n = 0;  // working rotors
-
-  int offset() const { return level_static ? 0 : 3; }
-  int size() const { return offset() + n + 1; }
-  Eigen::VectorXd z_of(const double* x) const {
-    Eigen::VectorXd z = Eigen::VectorXd::Zero(3 + n);
-    for (int i = 0; i < offset() + n; ++i) z[3 - offset() + i] = x[i];
-    return z;
-  }
-};
-
-// Epigraph objective: minimise s (B.18 with s >= |u_i - u_mean|).
-double objective(unsigned nv, const double* x, double* grad, void*) {
-  if (grad) {
-    std::fill(grad, grad + nv, 0.0);
-    grad[nv - 1] = 1.0;
-  }
-  return x[nv - 1];
-}
-
-// (B.16)-(B.17) as four equality constraints; grad is row-major m x nv.
-void equalities(unsigned m, double* result, unsigned nv, const double* x, double* grad, void* data) {
-  const auto& p = *static_cast<const Problem*>(data);
-  const Eigen::VectorXd z = p.z_of(x);
-  const Eigen::Vector4d r = p.c->residual(z);
-  for (unsigned i = 0; i < m; ++i) result[i] = r[i];
-  if (grad) {
-    const Eigen::MatrixXd J = p.c->jacobian(z);
-    const int skip = 3 - p.offset();
-    for (unsigned i = 0; i < m; ++i) {
-      for (unsigned j = 0; j + 1 < nv; ++j) grad[i * nv + j] = J(i, skip + static_cast<int>(j));
-      grad[i * nv + nv - 1] = 0.0;
-    }
-  }
-}
-
-// Epigraph constraints u_i - u_mean - s <= 0 and u_mean - u_i - s <= 0.
-void inequalities(unsigned m, double* result, unsigned nv, const double* x, double* grad, void* data) {
-  const auto& p = *static_cast<const Problem*>(data);
-  const int o = p.offset();
-  const double s = x[nv - 1];
-  if (grad) std::fill(grad, grad + m * nv, 0.0);
-  for (int k = 0; k < p.n; ++k) {
-    const double d = x[o + k] - p.u_mean;
-    const unsigned up = static_cast<unsigned>(2 * k), lo = up + 1;
-    result[up] = d - s;
-    result[lo] = -d - s;
-    if (grad) {
-      grad[up * nv + static_cast<unsigned>(o + k)] = 1.0;
-      grad[up * nv + nv - 1] = -1.0;
-      grad[lo * nv + static_cast<unsigned>(o + k)] = -1.0;
-      grad[lo * nv + nv - 1] = -1.0;
-    }
-  }
-}
-
-struct Bounds {
-  Eigen::VectorXd lower, upper;  // over z = [phi, theta, psi_dot, u_w...]
-};
-
-// Newton projection onto (B.16)-(B.17): minimum-norm steps over the variables not on a bound;
-// a variable that would leave its box is clamped and frozen. Returns the final max |residual|.
-double polish(const EquilibriumConstraints& c, const Bounds& b, bool level_static, Eigen::VectorXd& z) {
-  const Eigen::Index nz = z.size();
-  std::vector<bool> free(static_cast<std::size_t>(nz), true);
-  if (level_static)
-    for (int i = 0; i < 3; ++i) free[static_cast<std::size_t>(i)] = false;
-  double best = c.residual(z).cwiseAbs().maxCoeff();
-  for (int iter = 0; iter < 60 && best > 1e-15; ++iter) {
-    std::vector<Eigen::Index> idx;
-    for (Eigen::Index i = 0; i < nz; ++i)
-      if (free[static_cast<std::size_t>(i)]) idx.push_back(i);
-    if (idx.empty()) break;
-    const Eigen::MatrixXd J = c.jacobian(z);
-    Eigen::MatrixXd JF(4, static_cast<Eigen::Index>(idx.size()));
-    for (std::size_t k = 0; k < idx.size(); ++k) JF.col(static_cast<Eigen::Index>(k)) = J.col(idx[k]);
-    const Eigen::VectorXd step = JF.completeOrthogonalDecomposition().solve(-c.residual(z));
-    Eigen::VectorXd trial = z;
-    bool clamped = false;
-    for (std::size_t k = 0; k < idx.size(); ++k) {
-      const Eigen::Index i = idx[k];
-      trial[i] += step[static_cast<Eigen::Index>(k)];
-      if (trial[i] < b.lower[i] || trial[i] > b.upper[i]) {
-        trial[i] = std::clamp(trial[i], b.lower[i], b.upper[i]);
-        free[static_cast<std::size_t>(i)] = false;
-        clamped = true;
-      }
-    }
-    const double r = c.residual(trial).cwiseAbs().maxCoeff();
-    if (r < best || clamped) {
-      z = trial;
-      best = r;
-    } else {
-      break;  // no progress: rounding level reached
-    }
-  }
-  return c.residual(z).cwiseAbs().maxCoeff();
-}
-
-struct LocalResult {
-  Eigen::VectorXd z;
-  double j_de = std::numeric_limits<double>::infinity();
-  double max_residual = std::numeric_limits<double>::infinity();
-  bool converged = false;
-};
-
-double j_de_of(const Eigen::VectorXd& z, double u_mean) {
-  return (z.tail(z.size() - 3).array() - u_mean).abs().maxCoeff();  // (B.18)
-}
-
-LocalResult solve_from(const Problem& p, const Bounds& b, const Settings& s, const Eigen::VectorXd& z0) {
-  const int nv = p.size();
-  const int o = p.offset();
-  std::vector<double> x(static_cast<std::size_t>(nv)), lb(x.size()), ub(x.size());
-  for (int i = 0; i < o + p.n; ++i) {
-    const Eigen::Index zi = 3 - o + i;
-    const auto ui = static_cast<std::size_t>(i);
-    x[ui] = std::clamp(z0[zi], b.lower[zi], b.upper[zi]);
-    lb[ui] = b.lower[zi];
-    ub[ui] = b.upper[zi];
-  }
-  const double u_span = b.upper[3] - b.lower[3];
-  lb.back() = 0.0;
-  ub.back() = u_span;
-  x.back() = std::min(u_span, j_de_of(p.z_of(x.data()), p.u_mean));
-
-  nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, static_cast<unsigned>(nv));
-  nlopt_set_min_objective(opt, objective, nullptr);
-  nlopt_set_lower_bounds(opt, lb.data());
-  nlopt_set_upper_bounds(opt, ub.data());
-  const double eq_tol[4] = {1e-12, 1e-12, 1e-12, 1e-12};
-  nlopt_add_equality_mconstraint(opt, 4, equalities, const_cast<Problem*>(&p), eq_tol);
-  const std::vector<double> in_tol(static_cast<std::size_t>(2 * p.n), 1e-12);
-  nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(2 * p.n), inequalities,
-                                   const_cast<Problem*>(&p), in_tol.data());
-  nlopt_set_xtol_rel(opt, s.xtol_rel);
-  nlopt_set_ftol_abs(opt, s.ftol_abs);
-  nlopt_set_maxeval(opt, s.max_evaluations);
-  double f = 0.0;
-  const nlopt_result code = nlopt_optimize(opt, x.data(), &f);
-  nlopt_destroy(opt);
-
-  LocalResult r;
-  r.z = p.z_of(x.data());
-  for (Eigen::Index i = 0; i < r.z.size(); ++i) {
-    if (!std::isfinite(r.z[i])) return r;
-  }
-  r.max_residual = polish(*p.c, b, p.level_static, r.z);
-  r.j_de = j_de_of(r.z, p.u_mean);
-  const bool stopped_on_criterion =
-      (code > 0 && code != NLOPT_MAXEVAL_REACHED && code != NLOPT_MAXTIME_REACHED) ||
-      code == NLOPT_ROUNDOFF_LIMITED;
-  r.converged = stopped_on_criterion && r.max_residual <= s.residual_tolerance;
-  return r;
-}
+using detail::EquilibriumProblem;
+using detail::j_de_of;
+using detail::LocalResult;
+using detail::ThrustBox;
 
 void validate(const Settings& s) {
   if (s.starts < 1) throw ParameterError("/starts", "expected at least 1 start");
@@ -294,6 +135,156 @@ void fill_point(const EquilibriumConstraints& c, const Eigen::VectorXd& z, doubl
   out.residual_b17 = r[3];
 }
 
+// The box of z = [phi, theta, psi_dot, u_w...]: |phi|, |theta| <= max_angle, |psi_dot| <= max_psi_dot
+// and u_min <= u_i <= u_max.
+ThrustBox variable_box(int n, double max_angle, double max_psi_dot, double u_min, double u_max) {
+  ThrustBox b;
+  b.lower.resize(3 + n);
+  b.upper.resize(3 + n);
+  b.lower.head<3>() << -max_angle, -max_angle, -max_psi_dot;
+  b.upper.head<3>() << max_angle, max_angle, max_psi_dot;
+  b.lower.tail(n).setConstant(u_min);
+  b.upper.tail(n).setConstant(u_max);
+  return b;
+}
+
+// Level static hover: phi = theta = psi_dot = 0, T u = 0, sum(u) = m g. The problem is linear,
+// so one start decides it. Fills out's static-hover fields; returns true when the search ends
+// here (a hover exists and no spinning search is asked for), with out's status and message set.
+bool try_static_hover(const EquilibriumConstraints& c, const ThrustBox& b, const Settings& settings,
+                      double weight, int n, Result& out) {
+  const EquilibriumProblem p{&c, true, out.u_mean, n};
+  Eigen::VectorXd z0 = Eigen::VectorXd::Zero(3 + n);
+  z0.tail(n).setConstant(std::clamp(weight / n, b.lower[3], b.upper[3]));
+  const LocalResult r = solve_from(p, b, settings, z0);
+  out.static_hover_feasible = r.max_residual <= settings.residual_tolerance;
+  if (!out.static_hover_feasible) return false;
+  out.static_hover_thrusts = c.thrusts(r.z);
+  out.static_hover_j_de = r.j_de;
+  if (settings.search_spinning_when_static) return false;
+  out.status = Status::static_hover_exists;
+  fill_point(c, r.z, out.u_mean, out);
+  std::ostringstream msg;
+  msg << "a level static hover exists (psi_dot = 0, zero body rates, T u = 0 inside the bounds); "
+         "no spinning equilibrium is needed";
+  out.message = msg.str();
+  return true;
+}
+
+// Deterministic seeded starts of the spinning search.
+class StartPoints {
+ public:
+  StartPoints(const Settings& settings, double max_angle, double u_min, double u_max, double u_mean, int n)
+      : rng_(settings.seed),
+        angle_(-max_angle, max_angle),
+        log_rate_(std::log(settings.start_psi_dot_min),
+                  std::log(std::min(settings.start_psi_dot_max, settings.max_psi_dot))),
+        thrust_(u_min, u_max),
+        u_mean_(u_mean),
+        n_(n) {}
+
+  Eigen::VectorXd operator()(int k) {
+    Eigen::VectorXd z0(3 + n_);
+    if (k < 2) {  // two plain starts: level, mid-range thrusts, spinning either way at 10 rad/s
+      z0.head<3>() << 0.0, 0.0, k == 0 ? -10.0 : 10.0;
+      z0.tail(n_).setConstant(u_mean_);
+    } else {
+      z0[0] = angle_(rng_);
+      z0[1] = angle_(rng_);
+      z0[2] = (sign_(rng_) ? 1.0 : -1.0) * std::exp(log_rate_(rng_));
+      for (int i = 0; i < n_; ++i) z0[3 + i] = thrust_(rng_);
+    }
+    return z0;
+  }
+
+ private:
+  std::mt19937 rng_;
+  std::uniform_real_distribution<double> angle_, log_rate_, thrust_;
+  std::bernoulli_distribution sign_{0.5};
+  double u_mean_;
+  int n_;
+};
+
+// The distinct local minima the starts reached, and how many starts reached each.
+struct Minima {
+  std::vector<LocalResult> points;
+  std::vector<int> hits;
+
+  void add(const LocalResult& r, double tol) {
+    for (std::size_t m = 0; m < points.size(); ++m) {
+      if (same(r.z[0], points[m].z[0], tol) && same(r.z[1], points[m].z[1], tol) &&
+          same(r.z[2], points[m].z[2], tol) && same(r.j_de, points[m].j_de, tol)) {
+        ++hits[m];
+        if (r.j_de < points[m].j_de) points[m] = r;
+        return;
+      }
+    }
+    points.push_back(r);
+    hits.push_back(1);
+  }
+
+  std::vector<std::size_t> by_j_de() const {  // indices, best first; ties keep their order
+    std::vector<std::size_t> order(points.size());
+    for (std::size_t m = 0; m < order.size(); ++m) order[m] = m;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t bb) { return points[a].j_de < points[bb].j_de; });
+    return order;
+  }
+};
+
+// Spinning search from deterministic seeded starts; counts the starts in out.
+Minima spinning_search(const EquilibriumConstraints& c, const ThrustBox& b, const Settings& settings,
+                       double max_angle, int n, Result& out) {
+  const EquilibriumProblem p{&c, false, out.u_mean, n};
+  StartPoints start(settings, max_angle, b.lower[3], b.upper[3], out.u_mean, n);
+  Minima minima;
+  for (int k = 0; k < settings.starts; ++k) {
+    const Eigen::VectorXd z0 = start(k);
+    ++out.starts_run;
+    ThrustBox signed_bounds = b;  // one sign of psi_dot per start, |psi_dot| >= min_psi_dot
+    if (z0[2] > 0) {
+      signed_bounds.lower[2] = settings.min_psi_dot;
+    } else {
+      signed_bounds.upper[2] = -settings.min_psi_dot;
+    }
+    const LocalResult r = solve_from(p, signed_bounds, settings, z0);
+    if (!r.converged) continue;
+    if (std::abs(r.z[2]) <= settings.min_psi_dot * (1 + 1e-6)) continue;  // on the artificial bound
+    ++out.starts_converged;
+    minima.add(r, settings.distinct_tolerance);
+  }
+  return minima;
+}
+
+// The spinning search's outcome in out: the minima best first, the status and the message.
+void report_spinning(const EquilibriumConstraints& c, const Minima& minima, const Settings& settings,
+                     double u_min, double u_max, Result& out) {
+  const std::vector<std::size_t> order = minima.by_j_de();
+  for (std::size_t m : order) {
+    const Eigen::VectorXd& z = minima.points[m].z;
+    out.local_minima.push_back(
+        {z[0], z[1], z[2], body_rates(z[0], z[1], z[2])[2], minima.points[m].j_de, minima.hits[m]});
+  }
+  std::ostringstream msg;
+  if (minima.points.empty()) {
+    out.status = Status::no_equilibrium_within_bounds;
+    msg << "no equilibrium: none of " << out.starts_run
+        << " starts reached a point satisfying (B.16)-(B.17) with " << u_min << " <= u_i <= " << u_max
+        << " N and " << settings.min_psi_dot << " <= |psi_dot| <= " << settings.max_psi_dot
+        << " rad/s (a multi-start search, not a proof), and no level static hover exists";
+    out.message = msg.str();
+    return;
+  }
+  out.status = Status::found;
+  fill_point(c, minima.points[order.front()].z, out.u_mean, out);
+  msg << "spinning equilibrium: w3bar = " << out.w3bar << " rad/s, J_de = " << out.j_de << " N; "
+      << out.starts_converged << " of " << out.starts_run << " starts converged to " << minima.points.size()
+      << " distinct local minima";
+  if (out.static_hover_feasible)
+    msg << "; a level static hover also exists (J_de " << out.static_hover_j_de << " N)";
+  out.message = msg.str();
+}
+
 }  // namespace
 
 Result solve_dynamic_equilibrium(const model::Airframe& airframe, const model::RotorFailure& failure,
@@ -305,11 +296,11 @@ Result solve_dynamic_equilibrium(const model::Airframe& airframe, const model::R
   const double weight = airframe.mass() * airframe.gravity();
   Result out;
   out.u_mean = 0.5 * (u_min + u_max);  // (B.18)
-  std::ostringstream msg;
 
   // (B.17) needs sum(u) = m g / (cos phi cos theta) >= m g: impossible when n u_max < m g.
   if (n * u_max < weight) {
     out.status = Status::no_equilibrium_within_bounds;
+    std::ostringstream msg;
     msg << "no equilibrium: " << n << " working rotors give at most " << n * u_max << " N < m g = " << weight
         << " N, so (B.17) cannot hold at any attitude";
     out.message = msg.str();
@@ -317,110 +308,10 @@ Result solve_dynamic_equilibrium(const model::Airframe& airframe, const model::R
   }
   // cos phi >= cos phi cos theta = m g / sum(u) >= m g / (n u_max), likewise for theta.
   const double max_angle = std::min(std::acos(weight / (n * u_max)) + 1e-9, 0.5 * kPi - 1e-6);
-  Bounds b;
-  b.lower.resize(3 + n);
-  b.upper.resize(3 + n);
-  b.lower.head<3>() << -max_angle, -max_angle, -settings.max_psi_dot;
-  b.upper.head<3>() << max_angle, max_angle, settings.max_psi_dot;
-  b.lower.tail(n).setConstant(u_min);
-  b.upper.tail(n).setConstant(u_max);
-
-  // Level static hover: phi = theta = psi_dot = 0, T u = 0, sum(u) = m g. The problem is linear,
-  // so one start decides it.
-  {
-    Problem p{&c, true, out.u_mean, n};
-    Eigen::VectorXd z0 = Eigen::VectorXd::Zero(3 + n);
-    z0.tail(n).setConstant(std::clamp(weight / n, u_min, u_max));
-    const LocalResult r = solve_from(p, b, settings, z0);
-    out.static_hover_feasible = r.max_residual <= settings.residual_tolerance;
-    if (out.static_hover_feasible) {
-      out.static_hover_thrusts = c.thrusts(r.z);
-      out.static_hover_j_de = r.j_de;
-      if (!settings.search_spinning_when_static) {
-        out.status = Status::static_hover_exists;
-        fill_point(c, r.z, out.u_mean, out);
-        msg << "a level static hover exists (psi_dot = 0, zero body rates, T u = 0 inside the bounds); "
-               "no spinning equilibrium is needed";
-        out.message = msg.str();
-        return out;
-      }
-    }
-  }
-
-  // Spinning search from deterministic seeded starts.
-  Problem p{&c, false, out.u_mean, n};
-  std::mt19937 rng(settings.seed);
-  std::uniform_real_distribution<double> angle(-max_angle, max_angle);
-  std::uniform_real_distribution<double> log_rate(
-      std::log(settings.start_psi_dot_min),
-      std::log(std::min(settings.start_psi_dot_max, settings.max_psi_dot)));
-  std::uniform_real_distribution<double> thrust(u_min, u_max);
-  std::bernoulli_distribution sign(0.5);
-  std::vector<LocalResult> minima;
-  std::vector<int> hits;
-  for (int k = 0; k < settings.starts; ++k) {
-    Eigen::VectorXd z0(3 + n);
-    if (k < 2) {  // two plain starts: level, mid-range thrusts, spinning either way at 10 rad/s
-      z0.head<3>() << 0.0, 0.0, k == 0 ? -10.0 : 10.0;
-      z0.tail(n).setConstant(out.u_mean);
-    } else {
-      z0[0] = angle(rng);
-      z0[1] = angle(rng);
-      z0[2] = (sign(rng) ? 1.0 : -1.0) * std::exp(log_rate(rng));
-      for (int i = 0; i < n; ++i) z0[3 + i] = thrust(rng);
-    }
-    ++out.starts_run;
-    Bounds signed_bounds = b;  // one sign of psi_dot per start, |psi_dot| >= min_psi_dot
-    if (z0[2] > 0) {
-      signed_bounds.lower[2] = settings.min_psi_dot;
-    } else {
-      signed_bounds.upper[2] = -settings.min_psi_dot;
-    }
-    const LocalResult r = solve_from(p, signed_bounds, settings, z0);
-    if (!r.converged) continue;
-    if (std::abs(r.z[2]) <= settings.min_psi_dot * (1 + 1e-6)) continue;  // on the artificial bound
-    ++out.starts_converged;
-    bool merged = false;
-    for (std::size_t m = 0; m < minima.size() && !merged; ++m) {
-      const double tol = settings.distinct_tolerance;
-      if (same(r.z[0], minima[m].z[0], tol) && same(r.z[1], minima[m].z[1], tol) &&
-          same(r.z[2], minima[m].z[2], tol) && same(r.j_de, minima[m].j_de, tol)) {
-        ++hits[m];
-        if (r.j_de < minima[m].j_de) minima[m] = r;
-        merged = true;
-      }
-    }
-    if (!merged) {
-      minima.push_back(r);
-      hits.push_back(1);
-    }
-  }
-  std::vector<std::size_t> order(minima.size());
-  for (std::size_t m = 0; m < order.size(); ++m) order[m] = m;
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t bb) { return minima[a].j_de < minima[bb].j_de; });
-  for (std::size_t m : order) {
-    const Eigen::VectorXd& z = minima[m].z;
-    out.local_minima.push_back({z[0], z[1], z[2], body_rates(z[0], z[1], z[2])[2], minima[m].j_de, hits[m]});
-  }
-
-  if (minima.empty()) {
-    out.status = Status::no_equilibrium_within_bounds;
-    msg << "no equilibrium: none of " << out.starts_run
-        << " starts reached a point satisfying (B.16)-(B.17) with " << u_min << " <= u_i <= " << u_max
-        << " N and " << settings.min_psi_dot << " <= |psi_dot| <= " << settings.max_psi_dot
-        << " rad/s (a multi-start search, not a proof), and no level static hover exists";
-    out.message = msg.str();
-    return out;
-  }
-  out.status = Status::found;
-  fill_point(c, minima[order.front()].z, out.u_mean, out);
-  msg << "spinning equilibrium: w3bar = " << out.w3bar << " rad/s, J_de = " << out.j_de << " N; "
-      << out.starts_converged << " of " << out.starts_run << " starts converged to " << minima.size()
-      << " distinct local minima";
-  if (out.static_hover_feasible)
-    msg << "; a level static hover also exists (J_de " << out.static_hover_j_de << " N)";
-  out.message = msg.str();
+  const ThrustBox b = variable_box(n, max_angle, settings.max_psi_dot, u_min, u_max);
+  if (try_static_hover(c, b, settings, weight, n, out)) return out;
+  const Minima minima = spinning_search(c, b, settings, max_angle, n, out);
+  report_spinning(c, minima, settings, u_min, u_max, out);
   return out;
 }
 
