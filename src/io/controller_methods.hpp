@@ -1,14 +1,19 @@
 #pragma once
 // The method seam: every real-time method a scenario can name (/controller/type) is one entry of
-// a table that builds it behind sim::Controller, and says, from its specification alone (before
-// anything is allocated), which trace columns it writes and how many bytes it allocates. The
-// run, the nominal controller and the switch of Sec. 5, the resource limits and the Python module
-// ask this table, never a method's type.
+// a table (io/controller_registry.hpp) that reads, writes and documents its settings, builds it
+// behind sim::Controller, and says, from its specification alone (before anything is allocated),
+// which trace columns it writes and how many bytes it allocates. The scenario reader and writer,
+// the run, the nominal controller and the switch of Sec. 5, the judge, the resource limits and the
+// Python module ask this table, never a method's type.
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "io/json_reader.hpp"
 #include "io/scenario.hpp"
+#include "io/scenario_schema.hpp"
 #include "ocp/cost_weights.hpp"
 #include "sim/controller.hpp"
 #include "sim/trace_schema.hpp"
@@ -30,19 +35,50 @@ struct ControllerSpec {
   long updates = 0;  // control samples of the run, for records reserved up front
 };
 
-/// A method: its entry in the table.
+/// What a method's reader of /controller is given: the vehicle model the scenario designs the
+/// controller for, where relative paths resolve and which form the document has.
+struct ControllerReadContext {
+  const model::AirframeParameters& airframe;
+  const model::RotorFailure& rotors;  // stopped by /failure
+  const std::filesystem::path& base_dir;
+  ReadForm form;
+};
+
+/// A method: its entry in the table (io/controller_registry.hpp lists them), written in its
+/// io/method_NAME.cpp.
 struct ControllerMethod {
-  ControllerType type;
+  ControllerType type = ControllerType::open_loop;
+
+  // --- the scenario: its keys of /controller (beside type and dt) -----------------------------
+  /// Reads them into `section` (section.type and section.dt already read).
+  void (*read)(ObjectReader& r, const ControllerReadContext& context, ControllerSection& section) = nullptr;
+  /// Writes them in the resolved form, which `read` reads back.
+  void (*write)(const ControllerSection& section, nlohmann::json& out) = nullptr;
+  /// Whether `key` is one of them (to name the type an unknown key of another type belongs to).
+  bool (*owns_key)(const std::string& key) = nullptr;
+  /// configs/README.md's rows of them, under /controller.
+  void (*document)(std::vector<SettingDoc>& rows) = nullptr;
+  /// Checks a cost designed for `rotors` stopped against the settings (throws InputError at
+  /// `cost_path`).
+  void (*check_cost)(const ControllerSection& section, const CostSection& cost,
+                     const model::RotorFailure& rotors, const std::string& file,
+                     const std::string& cost_path) = nullptr;
+  /// A completed run is judged recovered or not_recovered (else its status is completed).
+  bool judged = false;
+  /// It can be the six-rotor controller that flies first (Sec. 5, /nominal_controller).
+  bool flies_nominal = false;
+
+  // --- a controller: built from a ControllerSpec ----------------------------------------------
   /// The controller's own trace columns (sim::Controller::trace_columns of what make() builds).
-  sim::TraceSchema (*trace_columns)(const ControllerSpec& spec);
+  sim::TraceSchema (*trace_columns)(const ControllerSpec& spec) = nullptr;
   /// The heap bytes the controller allocates, including its per-update records.
-  double (*memory_bytes)(const ControllerSpec& spec);
+  double (*memory_bytes)(const ControllerSpec& spec) = nullptr;
   /// The settings that size memory_bytes, for a refusal ("N = 50, kmax = 5"; "" when none), and
   /// what a user lowers to shrink it.
-  std::string (*size_figures)(const ControllerSpec& spec);
-  const char* size_advice;
+  std::string (*size_figures)(const ControllerSpec& spec) = nullptr;
+  const char* size_advice = "";
   /// Builds it. Throws InputError (at spec.path) when its settings are invalid for the problem.
-  std::unique_ptr<sim::Controller> (*make)(const ControllerSpec& spec);
+  std::unique_ptr<sim::Controller> (*make)(const ControllerSpec& spec) = nullptr;
 };
 
 /// The entry of a method (every ControllerType has one).

@@ -1,5 +1,6 @@
 #include "io/scenario.hpp"
 
+#include "io/controller_methods.hpp"
 #include "io/json_reader.hpp"
 #include "io/scenario_fields.hpp"
 #include "io/scenario_sections.hpp"
@@ -30,9 +31,7 @@ Scenario parse_scenario(const json& doc, const std::string& file, const std::fil
   s.initial_state = read_initial_state(top.object("initial_state"), form);
   s.controller = read_controller(top.object("controller"), s.airframe, s.failure, base_dir, form);
   s.cost = read_cost(top.object("cost"), s.airframe, s.failure);
-  if (s.controller.type == ControllerType::cgmres) {
-    require_bound_weights(s.cost, s.failure.rotors, s.controller.cgmres, file, "/cost");
-  }
+  controller_method(s.controller.type).check_cost(s.controller, s.cost, s.failure.rotors, file, "/cost");
   s.recovery = default_recovery(s.failure.paper_case);
   s.simulation = read_simulation(top.object("simulation"), s.recovery, s.failure_response);
   s.simulation.dt = s.controller.dt;

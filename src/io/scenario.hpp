@@ -10,12 +10,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/controller_registry.hpp"
 #include "model/airframe.hpp"
 #include "model/rotors.hpp"
 #include "model/named_enum.hpp"
 #include "ocp/bound_formulations.hpp"
 #include "sim/closed_loop.hpp"
-#include "sim/open_loop.hpp"
 #include "sim/registry.hpp"
 #include "solver/solver_settings.hpp"
 
@@ -35,34 +35,6 @@ struct InitialStateSection {
   sim::Controller::State x;  // quaternion normalised
   double given_quaternion_norm = 1.0;
   bool quaternion_normalised = false;  // true when the file's quaternion was not of unit norm
-};
-
-struct OpenLoopSection {
-  std::optional<Thrusts> thrusts;            // constant thrusts
-  std::optional<std::string> schedule_file;  // resolved path of a t,u1..u6 CSV
-  sim::ThrustSchedule schedule;
-};
-
-/// /controller/type.
-enum class ControllerType { open_loop, cgmres };
-inline constexpr NameTable<ControllerType, 2> kControllerTypeNames{
-    {{ControllerType::open_loop, "open_loop"}, {ControllerType::cgmres, "cgmres"}}};
-
-/// A C/GMRES controller's settings: the solver's own (defaults: solver::SolverSettings, Table 5),
-/// the attitude model and the bound formulation with its settings. Names: sim/registry.hpp.
-struct CgmresSection {
-  sim::AttitudeModel model = sim::AttitudeModel::quaternion;
-  solver::SolverSettings solver;  // N, T_f, alpha, zeta, kmax, fd_step, Newton start-up, residual_limit, preconditioner; dt = /controller/dt
-  ocp::BoundFormulation bounds = ocp::BoundFormulation::dummy;  // "dummy" (the paper's (19)) | "fischer_burmeister"
-  ocp::BoundSettings bound_settings;                              // fb_smoothing
-  model::ModelSettings model_settings;                            // quaternion_stabilisation
-};
-
-struct ControllerSection {
-  ControllerType type = ControllerType::open_loop;
-  double dt = 1e-3;  // control sample period [s]
-  OpenLoopSection open_loop;
-  CgmresSection cgmres;
 };
 
 struct YawRateReference {

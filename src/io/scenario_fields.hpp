@@ -2,13 +2,12 @@
 // The field lists of the scenario's flat sections (io/field_list.hpp): the reader and the
 // resolved writer (io/scenario_read_*.cpp, io/scenario_write.cpp) both go through them, and
 // configs/README.md's settings table is generated from them (io/scenario_schema.cpp). Each setting
-// is documented here, once (/controller's in io/scenario_fields_controller.hpp). Sections with
+// is documented here, once (a method's own settings in its io/method_NAME.hpp). Sections with
 // structure of their own (/failure's rotors, /initial_state, /cost's yaw-rate reference, the
-// airframe's inertia, the open-loop thrusts) are read and written by hand beside them and
-// documented in io/scenario_schema.cpp.
+// airframe's inertia) are read and written by hand beside them and documented in
+// io/scenario_schema.cpp; a method's keys of /controller in its io/method_NAME.cpp.
 #include "io/field_list.hpp"
 #include "io/scenario.hpp"
-#include "io/scenario_fields_controller.hpp"
 
 namespace hexmpc::io::fields {
 
@@ -30,6 +29,13 @@ inline const std::array kAirframe{
     field<&AirframeParameters::u_max>("u_max", Range::any, 0, 0,
                                       "thrust upper bound [N]; the paper uses 12 for cases 4-7 (Sec. 4.1)")
         .accepts("number > u_min"),
+};
+
+/// /controller: the controller and its sample period; the rest depends on the type (its method's
+/// field list, io/method_NAME.hpp).
+inline const std::array kController{
+    field<&ControllerSection::type, &kControllerTypeNames>("type", "the controller"),
+    field<&ControllerSection::dt>("dt", Range::positive, 0, 0, "control sample period [s] (Table 5)"),
 };
 
 /// /failure, beside case and stopped_rotors.

@@ -4,102 +4,31 @@
 #include <cmath>
 #include <vector>
 
+#include "io/controller_methods.hpp"
 #include "io/paper_tables.hpp"
 #include "io/scenario_fields.hpp"
 #include "io/scenario_sections.hpp"
-#include "io/schedule_csv.hpp"
 
 namespace hexmpc::io::sections {
-
-// Cross-field check of a C/GMRES cost: the dummy-input bounds (19) fix each working rotor's
-// multiplier by 2 mu u' = r' (dH/du' = 0), so r' = 0 gives mu u' = 0: mu = 0 while the bound is
-// inactive, and a singular stage block (u' = mu = 0) when it becomes active. The weights of the
-// stopped rotors are not used. The Fischer-Burmeister bounds need no weight (their 3x3 rotor block
-// has a positive determinant for any r >= 0).
-void require_bound_weights(const CostSection& k, const model::RotorFailure& rotors, const CgmresSection& g,
-                           const std::string& file, const std::string& cost_path) {
-  if (g.bounds != ocp::BoundFormulation::dummy) return;
-  for (int i = 1; i <= kRotorCount; ++i) {
-    const double r_dummy = k.dummy_weights[static_cast<std::size_t>(i - 1)];
-    if (rotors.is_working(i) && !(r_dummy > 0.0)) {
-      throw InputError(file, cost_path + "/dummy_weights/" + std::to_string(i - 1),
-                       "expected r'_" + std::to_string(i) + " > 0: rotor " + std::to_string(i) +
-                           " works (stopped: " + rotors.describe() +
-                           ") and the dummy-input bounds (19) set its multiplier by 2 mu u' = r', so r' = 0 "
-                           "makes the update singular where the bound becomes active. Weights written for "
-                           "another stopped set? Give r' > 0 for every working rotor, drop /cost to take the "
-                           "defaults for this set, or use /controller/bounds = \"fischer_burmeister\"");
-    }
-  }
-}
-
-namespace {
-
-// /controller with type open_loop: constant thrusts (default: mg shared by the working rotors) or
-// a schedule file.
-OpenLoopSection read_open_loop(ObjectReader& r, const model::AirframeParameters& a, const FailureSection& f,
-                               const std::filesystem::path& base_dir, ReadForm form) {
-  OpenLoopSection o;
-  const bool has_t = r.has("thrusts"), has_s = r.has("schedule");
-  if (has_t && has_s) r.fail("schedule", "give either \"thrusts\" or \"schedule\", not both");
-  if (has_s) {
-    r.get("thrusts");
-    const std::filesystem::path file = base_dir / r.string("schedule", "");
-    o.schedule_file = file.string();
-    o.schedule = read_thrust_schedule(file);
-    if (form == ReadForm::resolved) {
-      const long rows = static_cast<long>(o.schedule.t.size());
-      if (r.integer("schedule_rows", rows, 0, 1L << 53) != rows) {
-        r.fail("schedule_rows", "expected " + std::to_string(rows) + " (the rows of the schedule)");
-      }
-    }
-  } else {
-    r.get("schedule");
-    const double hover = a.mass * a.gravity / f.rotors.working_count();
-    std::vector<double> d(6);
-    for (int i = 0; i < 6; ++i) d[static_cast<std::size_t>(i)] = f.rotors.is_working(i + 1) ? hover : 0.0;
-    const auto u = r.numbers("thrusts", 6, d);
-    o.thrusts = Thrusts(Eigen::Map<const Thrusts>(u.data()));
-  }
-  return o;
-}
-
-// /controller with type cgmres: defaults Table 5 (solver/solver_settings.hpp).
-CgmresSection read_cgmres(ObjectReader& r, double dt, const FailureSection& f) {
-  CgmresSection g;
-  solver::SolverSettings& v = g.solver;
-  read_fields(r, g, fields::kCgmres);
-  read_fields(r, v, fields::kSolver);
-  const long dim = 3L * v.N * f.rotors.working_count();
-  if (v.kmax > dim)
-    r.fail("kmax", "expected kmax <= dim U = " + std::to_string(dim) + ", got " + std::to_string(v.kmax));
-  if (v.correction_kmax > dim) {
-    r.fail("correction_kmax", "expected correction_kmax <= dim U = " + std::to_string(dim) + ", got " +
-                                  std::to_string(v.correction_kmax));
-  }
-  read_fields(r, g.bound_settings, fields::kBoundSettings);
-  read_fields(r, g.model_settings, fields::kModelSettings);
-  v.dt = dt;
-  return g;
-}
-
-}  // namespace
 
 ControllerSection read_controller(ObjectReader r, const model::AirframeParameters& a, const FailureSection& f,
                                   const std::filesystem::path& base_dir, ReadForm form) {
   ControllerSection c;
   const bool type_given = r.has("type");
   read_fields(r, c, fields::kController);
-  if (c.type == ControllerType::open_loop) {
-    c.open_loop = read_open_loop(r, a, f, base_dir, form);
-  } else {
-    c.cgmres = read_cgmres(r, c.dt, f);
-  }
-  if (!type_given && c.type == ControllerType::open_loop) {
-    // The type was left to its default: a C/GMRES setting here means "type": "cgmres" was forgotten.
-    r.finish("of type \"open_loop\"", [](const std::string& key) {
-      return fields::is_cgmres_key(key) ? std::string("/controller/type = \"cgmres\"") : std::string();
-    });
+  const ControllerMethod& method = controller_method(c.type);
+  method.read(r, ControllerReadContext{a, f.rotors, base_dir, form}, c);
+  if (!type_given) {
+    // The type was left to its default: another method's setting here means its "type" was forgotten.
+    r.finish("of type \"" + std::string(name_of(kControllerTypeNames, c.type)) + "\"",
+             [&](const std::string& key) {
+               for (const auto other : kControllerMethods) {
+                 if (other().type != c.type && other().owns_key(key))
+                   return "/controller/type = \"" + std::string(name_of(kControllerTypeNames, other().type)) +
+                          "\"";
+               }
+               return std::string();
+             });
   }
   r.finish();
   return c;
@@ -196,11 +125,19 @@ RecoveryCriteria default_recovery(int paper_case) {
 
 void read_nominal_controller(const json& section, const std::string& file, Scenario& s) {
   ObjectReader nr(section, file, "/nominal_controller");
-  if (s.controller.type != ControllerType::cgmres)
-    nr.fail("cost", "a nominal controller needs /controller/type = \"cgmres\"");
+  const ControllerMethod& method = controller_method(s.controller.type);
+  if (!method.flies_nominal) {
+    std::string types;  // the methods that can
+    for (const auto m : kControllerMethods) {
+      if (!m().flies_nominal) continue;
+      if (!types.empty()) types += " or ";
+      types += "\"" + std::string(name_of(kControllerTypeNames, m().type)) + "\"";
+    }
+    nr.fail("cost", "a nominal controller needs /controller/type = " + types);
+  }
   FailureSection six;  // the nominal controller assumes every rotor works
   s.nominal_cost = read_cost(nr.object("cost"), s.airframe, six);
-  require_bound_weights(*s.nominal_cost, six.rotors, s.controller.cgmres, file, "/nominal_controller/cost");
+  method.check_cost(s.controller, *s.nominal_cost, six.rotors, file, "/nominal_controller/cost");
   if (s.nominal_cost->yaw_rate.from_equilibrium) {
     throw InputError(file, "/nominal_controller/cost/yaw_rate_reference/w3bar",
                      "a six-rotor vehicle hovers without spinning (Appendix B has no dynamic equilibrium to "

@@ -2,6 +2,7 @@
 // from the struct, meaning from the field's doc), and the rows of the keys read by hand.
 #include "io/scenario_schema.hpp"
 
+#include "io/controller_methods.hpp"
 #include "io/scenario_fields.hpp"
 
 namespace hexmpc::io {
@@ -25,10 +26,12 @@ class Table {
   /// Every field of a list, under `prefix`.
   template <class S, std::size_t N>
   Table& fields(const std::string& prefix, const FieldList<S, N>& list) {
-    for (const auto& f : list) {
-      rows_.push_back({prefix + "/" + f.name, f.type_doc ? f.type_doc : f.type_text(f),
-                       f.default_doc ? f.default_doc : f.default_text(), f.doc});
-    }
+    append_field_docs(rows_, prefix, list);
+    return *this;
+  }
+  /// The rows of every method's settings, in the order of /controller/type.
+  Table& methods() {
+    for (const auto method : kControllerMethods) method().document(rows_);
     return *this;
   }
   std::vector<SettingDoc> rows() && { return std::move(rows_); }
@@ -104,16 +107,7 @@ void controllers(Table& t) {
            "ZYX [roll, pitch, yaw] [rad], instead of `quaternion`")
       .section("controller", "", "", "`type` and `dt`; the other keys depend on the type")
       .fields("/controller", fields::kController)
-      .fields("/controller", fields::kCgmres)
-      .fields("/controller", fields::kSolver)
-      .fields("/controller", fields::kBoundSettings)
-      .fields("/controller", fields::kModelSettings)
-      .key("/controller/thrusts", "6 numbers", "mg / (working rotors) on each working rotor",
-           "open loop: constant commanded thrusts [N]")
-      .key("/controller/schedule", "string", "-",
-           "open loop: a CSV `t,u1,u2,u3,u4,u5,u6` (path relative to the scenario file), held between rows, "
-           "first "
-           "row at t <= 0");
+      .methods();
 }
 
 void cost(Table& t) {

@@ -22,10 +22,6 @@ ControllerSection read_controller(ObjectReader r, const model::AirframeParameter
                                   const std::filesystem::path& base_dir, ReadForm form);
 /// The cost of a controller designed for the rotors of `f` (defaults: Tables 1-3 for its case).
 CostSection read_cost(ObjectReader r, const model::AirframeParameters& a, const FailureSection& f);
-/// Throws unless a C/GMRES cost with the dummy-input bounds weights every working rotor's dummy.
-void require_bound_weights(const CostSection& k, const model::RotorFailure& rotors,
-                           const CgmresSection& cgmres, const std::string& file,
-                           const std::string& cost_path);
 /// /simulation; fills the recovery and failure-response criteria, `rec` holding the case's defaults.
 sim::ClosedLoopSettings read_simulation(ObjectReader r, RecoveryCriteria& rec, FailureResponseCriteria& resp);
 /// Issue 4's recovery thresholds for a paper case (0: any other rotor set).

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <vector>
 
+#include "io/controller_methods.hpp"
 #include "io/scenario_fields.hpp"
 #include "io/scenario_sections.hpp"
 
@@ -47,20 +48,7 @@ json initial_state_json(const InitialStateSection& s) {
 json controller_json(const ControllerSection& c) {
   json j = json::object();
   write_fields(j, c, fields::kController);
-  if (c.type == ControllerType::open_loop) {
-    const auto& o = c.open_loop;
-    if (o.thrusts) j["thrusts"] = std::vector<double>(o.thrusts->data(), o.thrusts->data() + 6);
-    if (o.schedule_file) {
-      j["schedule"] = *o.schedule_file;
-      j["schedule_rows"] = o.schedule.t.size();
-    }
-  } else {
-    const auto& g = c.cgmres;
-    write_fields(j, g, fields::kCgmres);
-    write_fields(j, g.solver, fields::kSolver);
-    write_fields(j, g.bound_settings, fields::kBoundSettings);
-    write_fields(j, g.model_settings, fields::kModelSettings);
-  }
+  controller_method(c.type).write(c, j);
   return j;
 }
 

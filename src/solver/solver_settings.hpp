@@ -35,7 +35,7 @@ inline constexpr NameTable<Shooting, 2> kShootingNames{
     {{Shooting::single, "single"}, {Shooting::multiple, "multiple"}}};
 
 // The scenario's /controller settings; each is documented once, on its field in
-// io/scenario_fields_controller.hpp (configs/README.md's table is generated from there).
+// io/method_cgmres.hpp (configs/README.md's table is generated from there).
 struct SolverSettings {
   int N = 50;                       // grid points on the horizon (Table 5)
   double Tf = 1.0;                  // final horizon length T_f of (16) [s]
@@ -60,11 +60,12 @@ struct SolverSettings {
   bool prediction_diagnostics = false;  // trace T(t) and the predicted |q_i| range (diagnostics only)
 };
 
-/// Throws hexmpc::ParameterError naming the field ("/N", "/kmax", ...): N >= 1; Tf, alpha, zeta,
-/// dt, fd_step, newton_tolerance, residual_limit positive and finite; newton_max_iterations >= 1;
-/// 1 <= kmax <= decision_dimension (= dim U); 1 <= correction_kmax <= dim U, solve_tolerance
-/// and safeguard_threshold positive and finite, solve_max_iterations >= 1, safeguard_corrections
-/// >= 0.
+/// Throws hexmpc::ParameterError naming the field ("/N", "/kmax", ...), checked in this order:
+/// N >= 1; Tf, alpha, zeta, dt, fd_step, newton_tolerance, residual_limit positive and finite;
+/// newton_max_iterations >= 1; solve_tolerance and safeguard_threshold positive and finite;
+/// step_limit and restart_threshold finite and >= 0 (0: off); solve_max_iterations >= 1;
+/// safeguard_corrections >= 0; 1 <= correction_kmax <= dim U; 1 <= kmax <= decision_dimension
+/// (= dim U).
 void validate(const SolverSettings& settings, int decision_dimension);
 
 /// Whether the solver keeps the Newton-GMRES corrections (CgmresSolver::correct): the converged

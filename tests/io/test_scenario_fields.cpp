@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 
+#include "io/controller_methods.hpp"
 #include "io/errors.hpp"
 #include "io/scenario_fields.hpp"
 #include "support/cli.hpp"
@@ -144,8 +145,15 @@ TEST(ScenarioFields, DocsTakeTypeAndDefaultFromTheField) {
   EXPECT_EQ(seed.type_text(seed), "integer 0..2^53 - 1");
   EXPECT_TRUE(io::has_field(io::fields::kSolver, "kmax"));
   EXPECT_FALSE(io::has_field(io::fields::kSolver, "thrusts"));
-  EXPECT_TRUE(io::fields::is_cgmres_key("bounds"));
-  EXPECT_FALSE(io::fields::is_cgmres_key("dt"));
+  // Each method owns its keys, and none owns the keys every type shares (type, dt).
+  EXPECT_TRUE(io::cgmres_method().owns_key("bounds"));
+  EXPECT_FALSE(io::cgmres_method().owns_key("dt"));
+  EXPECT_FALSE(io::cgmres_method().owns_key("thrusts"));
+  EXPECT_TRUE(io::open_loop_method().owns_key("schedule"));
+  EXPECT_FALSE(io::open_loop_method().owns_key("kmax"));
+  for (const auto method : io::kControllerMethods) {
+    for (const auto& shared : io::fields::kController) EXPECT_FALSE(method().owns_key(shared.name));
+  }
 }
 
 }  // namespace

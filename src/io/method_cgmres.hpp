@@ -1,19 +1,35 @@
 #pragma once
-// The field lists of /controller (io/field_list.hpp), for io/scenario_fields.hpp, which includes
-// this: the controller's type and sample period, and the C/GMRES controller's settings. Each
-// setting is documented here, once (configs/README.md's table is generated from these).
-#include "io/field_list.hpp"
-#include "io/scenario.hpp"
+// The C/GMRES method (/controller/type = "cgmres", Algorithm 1): its settings section and their
+// field lists, each setting documented here, once (configs/README.md's table is generated from
+// these). Read, written, documented and built in io/method_cgmres.cpp.
+#include <array>
 
-namespace hexmpc::io::fields {
+#include "io/field_list.hpp"
+#include "model/types.hpp"
+#include "ocp/bound_formulations.hpp"
+#include "sim/registry.hpp"
+#include "solver/solver_settings.hpp"
+
+namespace hexmpc::io {
+
+struct ControllerMethod;
+
+/// A C/GMRES controller's settings: the solver's own (defaults: solver::SolverSettings, Table 5),
+/// the attitude model and the bound formulation with its settings. Names: sim/registry.hpp.
+struct CgmresSection {
+  sim::AttitudeModel model = sim::AttitudeModel::quaternion;
+  solver::SolverSettings solver;  // N, T_f, alpha, zeta, kmax, fd_step, Newton start-up, residual_limit, preconditioner; dt = /controller/dt
+  ocp::BoundFormulation bounds = ocp::BoundFormulation::dummy;  // "dummy" (the paper's (19)) | "fischer_burmeister"
+  ocp::BoundSettings bound_settings;                              // fb_smoothing
+  model::ModelSettings model_settings;                            // quaternion_stabilisation
+};
+
+/// Its entry of the method table.
+const ControllerMethod& cgmres_method();
+
+namespace fields {
 
 using solver::SolverSettings;
-
-/// /controller: the controller and its sample period; the rest depends on the type.
-inline const std::array kController{
-    field<&ControllerSection::type, &kControllerTypeNames>("type", "the controller"),
-    field<&ControllerSection::dt>("dt", Range::positive, 0, 0, "control sample period [s] (Table 5)"),
-};
 
 /// /controller with type cgmres: the attitude model and the bound formulation (sim/registry.hpp).
 inline const std::array kCgmres{
@@ -164,11 +180,6 @@ inline const std::array kModelSettings{
         "kappa dtau < 1, i.e. kappa < N / T_f"),
 };
 
-/// Whether `key` is a setting of /controller with type cgmres (for the message naming where an
-/// unknown key of another type belongs).
-inline bool is_cgmres_key(const std::string& key) {
-  return has_field(kCgmres, key) || has_field(kSolver, key) || has_field(kBoundSettings, key) ||
-         has_field(kModelSettings, key);
-}
+}  // namespace fields
 
-}  // namespace hexmpc::io::fields
+}  // namespace hexmpc::io
