@@ -142,6 +142,8 @@ RunPlan resolve_run(const Scenario& s) {
   plan.yaw = resolve_yaw_rate(s, eq);
   plan.controller = plan_controllers(s, plan.yaw);
   plan.vehicle = resolve_vehicle(s);
+  plan.judge = judge_plan(s);
+  plan.output = {s.failure, s.controller_switch, s.plant_given, s.output, s.resolved, s.source};
   return plan;
 }
 

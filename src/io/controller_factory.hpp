@@ -13,6 +13,7 @@
 
 #include "equilibrium/dynamic_equilibrium.hpp"
 #include "io/controller_methods.hpp"
+#include "io/recovery_judge.hpp"
 #include "io/scenario.hpp"
 #include "sim/actuators.hpp"
 #include "sim/closed_loop.hpp"
@@ -59,12 +60,26 @@ struct VehiclePlan {
   PlantState x0;
 };
 
-/// Everything a run builds and flies from, resolved once.
+/// What the summary records of the scenario and how the outputs are written (stage 5): the
+/// in-flight failure and the switch of its events, the plant's flags, the echo of every resolved
+/// value (Scenario::resolved) and the output options.
+struct OutputPlan {
+  FailureSection failure;
+  ControllerSwitch controller_switch;
+  bool plant_given = false;
+  OutputSection options;    // /output: the trace and its decimation
+  nlohmann::json scenario;  // Scenario::resolved
+  std::string scenario_file;
+};
+
+/// Everything a run builds, flies, judges and writes from, resolved once.
 struct RunPlan {
   std::vector<std::string> warnings;  // feasibility_warnings
   ResolvedYawRate yaw;
   ControllerPlan controller;
   VehiclePlan vehicle;
+  JudgePlan judge;
+  OutputPlan output;
 };
 
 /// Stage 1: resolves the scenario (one Appendix B solve). Throws InputError as make_controller.

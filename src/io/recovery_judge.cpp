@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "io/controller_methods.hpp"
+
 namespace hexmpc::io {
 
 using nlohmann::json;
@@ -31,21 +33,32 @@ std::vector<sim::WindowMetrics::Spec> failure_windows(const Scenario& s) {
   return {lost, hold};
 }
 
-json judge_recovery(const Scenario& s, const sim::RunRecord& r, bool& recovered) {
+JudgePlan judge_plan(const Scenario& s) {
+  JudgePlan plan;
+  plan.recovery = s.recovery;
+  plan.failure_response = s.failure_response;
+  plan.in_flight = has_in_flight_failure(s);
+  plan.dt = s.controller.dt;
+  plan.judged = controller_method(s.controller.type).judged;
+  return plan;
+}
+
+json judge_recovery(const JudgePlan& plan, const sim::RunRecord& r, bool& recovered) {
   const auto& m = r.metrics;
-  const auto& c = s.recovery;
+  const auto& c = plan.recovery;
   json checks = {{"horizontal_error", check(m.window_max_horizontal_error, c.max_horizontal_error)},
                  {"vertical_error", check(m.window_max_vertical_error, c.max_vertical_error)},
                  {"tilt_deg", check(m.window_max_tilt_deg, c.max_tilt_deg)},
                  {"mean_drift", check(m.window_mean_drift, c.max_mean_drift)},
                  {"thrust_bound_violation_after_settle",
                   check(r.saturation.max_violation_after_settle, c.thrust_bound_tolerance)}};
-  if (has_in_flight_failure(s) && r.windows.size() == 2) {
+  if (plan.in_flight && r.windows.size() == 2) {
     // After an in-flight failure: hold the position from the switch (or the failure) on.
     const sim::WindowMetrics& hold = r.windows[1];
-    checks["hold_vertical_error"] = check(hold.max_vertical_error, s.failure_response.hold_max_vertical_error);
-    checks["hold_horizontal_error"] = check(hold.max_horizontal_error, s.failure_response.hold_max_horizontal_error);
-    if (!hold.complete(s.controller.dt)) {
+    const auto& response = plan.failure_response;
+    checks["hold_vertical_error"] = check(hold.max_vertical_error, response.hold_max_vertical_error);
+    checks["hold_horizontal_error"] = check(hold.max_horizontal_error, response.hold_max_horizontal_error);
+    if (!hold.complete(plan.dt)) {
       checks["hold_vertical_error"]["pass"] = false;
       checks["hold_horizontal_error"]["pass"] = false;
     }
@@ -55,7 +68,7 @@ json judge_recovery(const Scenario& s, const sim::RunRecord& r, bool& recovered)
   return {{"window_s", c.window}, {"t_settle", c.t_settle}, {"checks", checks}, {"recovered", recovered}};
 }
 
-RunVerdict verdict(const Scenario& s, const sim::RunRecord& r, bool recovered) {
+RunVerdict verdict(const JudgePlan& plan, const sim::RunRecord& r, bool recovered) {
   switch (r.outcome.status) {
     case sim::RunStatus::completed: break;
     case sim::RunStatus::diverged: return RunVerdict::diverged;
@@ -63,7 +76,7 @@ RunVerdict verdict(const Scenario& s, const sim::RunRecord& r, bool recovered) {
     case sim::RunStatus::integrator_failed: return RunVerdict::integrator_failed;
     case sim::RunStatus::interrupted: return RunVerdict::interrupted;
   }
-  if (s.controller.type == ControllerType::open_loop) return RunVerdict::completed;
+  if (!plan.judged) return RunVerdict::completed;
   return recovered ? RunVerdict::recovered : RunVerdict::not_recovered;
 }
 

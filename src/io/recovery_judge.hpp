@@ -44,15 +44,25 @@ inline bool is_failure(RunVerdict v) { return v != RunVerdict::completed && v !=
 /// Whether the scenario's failure happens in flight (Sec. 5): a failure time > 0 or a switch.
 bool has_in_flight_failure(const Scenario& s);
 
+/// How a finished run is judged (stage 4 of a run), resolved from the scenario once.
+struct JudgePlan {
+  RecoveryCriteria recovery;
+  FailureResponseCriteria failure_response;
+  bool in_flight = false;  // has_in_flight_failure: the hold after the switch is judged too
+  double dt = 1e-3;        // the control sample: a window is complete when it holds all its samples
+  bool judged = true;      // the method's (ControllerMethod::judged): recovered or not, else completed
+};
+JudgePlan judge_plan(const Scenario& s);
+
 /// The two windows an in-flight failure is judged over: "after_failure" (loss of control within
 /// failure_response.loss_window) and "hold" (from the switch, or the failure, for hold_window).
 std::vector<sim::WindowMetrics::Spec> failure_windows(const Scenario& s);
 
-/// Judges a finished run against the scenario's recovery criteria: a "recovery" JSON object with
+/// Judges a finished run against the plan's recovery criteria: a "recovery" JSON object with
 /// each figure, its limit and whether it passed.
-nlohmann::json judge_recovery(const Scenario& s, const sim::RunRecord& r, bool& recovered);
+nlohmann::json judge_recovery(const JudgePlan& plan, const sim::RunRecord& r, bool& recovered);
 
 /// The run's verdict from its outcome and the judge's `recovered`.
-RunVerdict verdict(const Scenario& s, const sim::RunRecord& r, bool recovered);
+RunVerdict verdict(const JudgePlan& plan, const sim::RunRecord& r, bool recovered);
 
 }  // namespace hexmpc::io

@@ -57,27 +57,27 @@ struct TraceOutputs {
   }
 };
 
-TraceOutputs open_trace(const Scenario& s, const RunOptions& opt, RunReport& rep) {
+TraceOutputs open_trace(const OutputSection& output, const RunOptions& opt, RunReport& rep) {
   TraceOutputs out;
-  if (opt.out_dir && opt.write_trace && s.output.trace) {
+  if (opt.out_dir && opt.write_trace && output.trace) {
     rep.trace_file = *opt.out_dir / "trace.csv";
-    out.file = std::make_unique<CsvTrace>(rep.trace_file, s.output.trace_every);
+    out.file = std::make_unique<CsvTrace>(rep.trace_file, output.trace_every);
   }
-  out.memory = s.output.trace ? opt.memory_trace : nullptr;
+  out.memory = output.trace ? opt.memory_trace : nullptr;
   if (out.file && out.memory) out.tee.emplace(*out.file, *out.memory);
   return out;
 }
 
 /// Stage 5: the trace committed, its block in the summary, the summary written.
-void write_outputs(const Scenario& s, const RunPlan& plan, const sim::Controller& controller,
-                   const RunOptions& opt, TraceOutputs& trace, RunReport& rep) {
+void write_outputs(const RunPlan& plan, const sim::Controller& controller, const RunOptions& opt,
+                   TraceOutputs& trace, RunReport& rep) {
   if (trace.memory) trace.memory->finish();
   if (trace.file) trace.file->commit();
   if (trace.file || trace.memory) {
     rep.summary["trace"] = {
         {"file", trace.file ? json(rep.trace_file.filename().string()) : json(nullptr)},
         {"rows", trace.file ? trace.file->rows_written() : trace.memory->rows_kept()},
-        {"every", s.output.trace_every},
+        {"every", plan.output.options.trace_every},
         {"columns", sim::column_names(sim::trace_schema(controller, plan.vehicle.loop.sensors,
                                                         plan.vehicle.plant.disturbance.active()))},
         {"row_semantics", row_semantics(plan.vehicle.plant)}};
@@ -99,7 +99,7 @@ RunReport run_scenario(const Scenario& s, const RunOptions& opt) {
   auto controller = build_controller(plan.controller);  // 2. build
   sim::Actuators actuators = build_actuators(plan.vehicle.actuators);
   if (opt.out_dir) ensure_directory(*opt.out_dir);
-  TraceOutputs trace = open_trace(s, opt, rep);
+  TraceOutputs trace = open_trace(plan.output.options, opt, rep);
 
   const auto t0 = std::chrono::steady_clock::now();  // 3. fly
   rep.record = sim::run_closed_loop(plan.vehicle.plant, actuators, *controller, plan.vehicle.x0,
@@ -107,12 +107,11 @@ RunReport run_scenario(const Scenario& s, const RunOptions& opt) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   bool recovered = false;  // 4. judge
-  const json recovery = judge_recovery(s, rep.record, recovered);
-  rep.status = verdict(s, rep.record, recovered);
+  const json recovery = judge_recovery(plan.judge, rep.record, recovered);
+  rep.status = verdict(plan.judge, rep.record, recovered);
   rep.update_us = update_times(*controller);
-  rep.summary = run_summary(
-      {s, rep.record, *controller, plan.yaw, rep.status, recovery, wall, rep.warnings, rep.update_us});
-  write_outputs(s, plan, *controller, opt, trace, rep);  // 5. write
+  rep.summary = run_summary({plan, rep.record, *controller, rep.status, recovery, wall, rep.update_us});
+  write_outputs(plan, *controller, opt, trace, rep);  // 5. write
   return rep;
 }
 

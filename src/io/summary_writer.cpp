@@ -22,12 +22,12 @@ json vec(const double* p, int n) {
 
 // A method's report (sim::Report) as the JSON object its names describe: "a/b" is member b of a.
 json figures_json(const sim::Report& figures) {
-  json g = json::object();
+  json out = json::object();
   for (const auto& f : figures) {
-    json& slot = g[json::json_pointer("/" + f.name)];
+    json& slot = out[json::json_pointer("/" + f.name)];
     std::visit([&](const auto& v) { slot = v; }, f.value);
   }
-  return g;
+  return out;
 }
 
 // The controller's figures: a single phase's at the top level; across a switch, every
@@ -49,12 +49,12 @@ json controller_json(const sim::Controller& controller, const ResolvedYawRate& y
   std::size_t flying = 0;
   for (std::size_t i = 0; i < phases.size(); ++i) {
     const auto& p = phases[i];
-    json g = figures_json(p.figures);
-    g["name"] = p.name;
-    g["from"] = p.from ? json(*p.from) : json(nullptr);  // null: the run ended before this phase
-    if (p.to) g["to"] = *p.to;
+    json phase = figures_json(p.figures);
+    phase["name"] = p.name;
+    phase["from"] = p.from ? json(*p.from) : json(nullptr);  // null: the run ended before this phase
+    if (p.to) phase["to"] = *p.to;
     if (p.from) flying = i;
-    all.push_back(g);
+    all.push_back(phase);
   }
   j.update(all[flying]);
   j["phases"] = all;
@@ -62,13 +62,14 @@ json controller_json(const sim::Controller& controller, const ResolvedYawRate& y
 }
 
 json events_json(const RunFacts& f) {
-  const Scenario& s = f.scenario;
+  const OutputPlan& s = f.plan.output;
+  const double dt = f.plan.judge.dt;
   const sim::RunRecord& r = f.record;
   const auto nullable = [](double v) { return std::isnan(v) ? json(nullptr) : json(v); };
   const auto window_json = [&](const sim::WindowMetrics& w) {
     return json{{"t_from", w.spec.t_from},
                 {"t_to", w.spec.t_to},
-                {"complete", w.complete(s.controller.dt)},
+                {"complete", w.complete(dt)},
                 {"start_altitude", w.start_altitude},
                 {"max_altitude_drop", w.started ? json(w.max_altitude_drop) : json(nullptr)},
                 {"max_altitude_drop_t", w.max_altitude_drop_t},
@@ -116,8 +117,7 @@ json events_json(const RunFacts& f) {
   }
   json h = window_json(hold);
   h["held"] = f.recovery["checks"]["hold_vertical_error"]["pass"].get<bool>() &&
-              f.recovery["checks"]["hold_horizontal_error"]["pass"].get<bool>() &&
-              hold.complete(s.controller.dt);
+              f.recovery["checks"]["hold_horizontal_error"]["pass"].get<bool>() && hold.complete(dt);
   ev["hold"] = h;
   return ev;
 }
@@ -151,7 +151,7 @@ std::vector<double> update_times(const sim::Controller& controller) {
 }
 
 json run_summary(const RunFacts& f) {
-  const Scenario& s = f.scenario;
+  const RunPlan& plan = f.plan;
   const sim::RunRecord& r = f.record;
   const auto& x = r.final_state;
   const Vec3 eta = model::quaternion_to_euler(x.segment<4>(9));
@@ -159,7 +159,7 @@ json run_summary(const RunFacts& f) {
   json j;
   j["status"] = to_string(f.verdict);
   j["message"] = r.outcome.message;
-  if (!f.warnings.empty()) j["warnings"] = f.warnings;
+  if (!plan.warnings.empty()) j["warnings"] = plan.warnings;
   j["ended_at"] = {{"t", r.outcome.t}, {"step", r.outcome.step}, {"samples_completed", r.samples}};
   j["final"] = {{"t", r.outcome.t},
                 {"position", vec(x.data(), 3)},
@@ -186,16 +186,16 @@ json run_summary(const RunFacts& f) {
                      {"max_violation_after_settle", r.saturation.max_violation_after_settle}};
   j["integrator"] = {{"steps", r.plant_steps}, {"reinitialisations", r.plant_reinits}};
   // | |q| - 1 | of the plant at the sample boundaries: accumulated drift, or one sample's with projection.
-  j["plant"] = {{"given", s.plant_given},
-                {"quaternion_projection", s.plant.quaternion_projection},
+  j["plant"] = {{"given", plan.output.plant_given},
+                {"quaternion_projection", plan.vehicle.plant.quaternion_projection},
                 {"max_quaternion_norm_error", r.max_quaternion_norm_error},
                 {"final_quaternion_norm", r.final_state.segment<4>(9).norm()}};
   j["timing"] = {{"wall_s", f.wall_s}};
-  j["controller"] = controller_json(f.controller, f.yaw);
+  j["controller"] = controller_json(f.controller, plan.yaw);
   if (!f.update_us.empty()) j["timing"]["update_us"] = timing_statistics(f.update_us);
-  if (has_in_flight_failure(s)) j["events"] = events_json(f);
-  j["scenario"] = s.resolved;
-  j["scenario_file"] = s.source;
+  if (plan.judge.in_flight) j["events"] = events_json(f);
+  j["scenario"] = plan.output.scenario;
+  j["scenario_file"] = plan.output.scenario_file;
   j["software"] = software_and_machine();
   return j;
 }

@@ -9,7 +9,6 @@
 
 #include "io/controller_factory.hpp"
 #include "io/recovery_judge.hpp"
-#include "io/scenario.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/controller.hpp"
 
@@ -23,14 +22,12 @@ nlohmann::json timing_statistics(std::vector<double> us);
 
 /// What the summary is made of.
 struct RunFacts {
-  const Scenario& scenario;
+  const RunPlan& plan;  // the warnings, the yaw-rate reference, the judge's and the output's parts
   const sim::RunRecord& record;
   const sim::Controller& controller;
-  const ResolvedYawRate& yaw;
   RunVerdict verdict;
   const nlohmann::json& recovery;  // judge_recovery()
   double wall_s;
-  const std::vector<std::string>& warnings;
   const std::vector<double>& update_us;  // update_times(controller)
 };
 
