@@ -18,7 +18,7 @@ std::uint64_t splitmix64(std::uint64_t& s) {
 
 std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
 
-constexpr double kTwoPi = 6.28318530717958647692;
+constexpr double kTwoPi = 2.0 * kPi;
 
 }  // namespace
 
@@ -118,58 +118,67 @@ const Sensors::State& Sensors::measure(double t, const State& x) {
   head_ = (head_ + 1) % history_.size();
   count_ = std::min(count_ + 1, history_.size());
   if (position_index_ == -2) reading_ = x;  // first call: every channel starts from x(0)
+  read_position(t);  // the draws of noise in this order: position, attitude, body rates
+  read_attitude(t);
+  read_body_rates(t);
+  return reading_;
+}
 
-  const auto draw3 = [&](double std) {
-    Vec3 n = Vec3::Zero();
-    if (std > 0.0) {
-      // One statement per draw: the arguments of Vec3(noise_(), noise_(), noise_()) would be
-      // evaluated in an unspecified order (GCC: right to left, Clang: left to right).
-      n[0] = noise_();
-      n[1] = noise_();
-      n[2] = noise_();
-      n *= std;
-    }
-    return n;
-  };
-
-  // Position and velocity.
-  const SensorChannel& pc = settings_.position;
-  const long pi = latest_index(pc, t);
-  if (pi < 0) {
-    position_index_ = -1;
-  } else if (pi > position_index_) {
-    const double s = sample_time(pc, pi);
-    const State xs = truth_at(s);
-    if (settings_.velocity == VelocitySource::position_difference && pi > position_index_ + 1 &&
-        have_previous_position_) {
-      // More than one position instant passed since the last reading: the difference uses the
-      // instant just before this one, sampled (with its own noise) now.
-      previous_position_t_ = sample_time(pc, pi - 1);
-      previous_position_ = truth_at(previous_position_t_).head<3>() + draw3(pc.noise_std);
-    } else if (have_previous_position_) {
-      previous_position_ = position_;
-      previous_position_t_ = position_t_;
-    }
-    position_ = xs.head<3>() + draw3(pc.noise_std);
-    position_t_ = s;
-    reading_.head<3>() = position_;
-    if (settings_.velocity == VelocitySource::true_state) {
-      reading_.segment<3>(3) = xs.segment<3>(3) + draw3(settings_.velocity_noise_std);
-    } else if (have_previous_position_) {
-      reading_.segment<3>(3) = (position_ - previous_position_) / (position_t_ - previous_position_t_);
-    } else {
-      reading_.segment<3>(3) = xs.segment<3>(3);  // no earlier position yet: the true velocity
-    }
-    have_previous_position_ = true;
-    position_index_ = pi;
+Vec3 Sensors::draw3(double std) {
+  Vec3 n = Vec3::Zero();
+  if (std > 0.0) {
+    // One statement per draw: the arguments of Vec3(noise_(), noise_(), noise_()) would be
+    // evaluated in an unspecified order (GCC: right to left, Clang: left to right).
+    n[0] = noise_();
+    n[1] = noise_();
+    n[2] = noise_();
+    n *= std;
   }
+  return n;
+}
 
-  // Attitude: Euler angles (A.8-A.10) plus noise, converted back to a quaternion (A.7); the sign
-  // is kept on the side of the previous reading, as an estimator that tracks it would.
+// Position, and the velocity: the true one plus noise, or the difference of the last two positions.
+void Sensors::read_position(double t) {
+  const SensorChannel& pc = settings_.position;
+  const long sample = latest_index(pc, t);
+  if (sample < 0) {
+    position_index_ = -1;
+    return;
+  }
+  if (sample <= position_index_) return;
+  const double s = sample_time(pc, sample);
+  const State xs = truth_at(s);
+  if (settings_.velocity == VelocitySource::position_difference && sample > position_index_ + 1 &&
+      have_previous_position_) {
+    // More than one position instant passed since the last reading: the difference uses the
+    // instant just before this one, sampled (with its own noise) now.
+    previous_position_t_ = sample_time(pc, sample - 1);
+    previous_position_ = truth_at(previous_position_t_).head<3>() + draw3(pc.noise_std);
+  } else if (have_previous_position_) {
+    previous_position_ = position_;
+    previous_position_t_ = position_t_;
+  }
+  position_ = xs.head<3>() + draw3(pc.noise_std);
+  position_t_ = s;
+  reading_.head<3>() = position_;
+  if (settings_.velocity == VelocitySource::true_state) {
+    reading_.segment<3>(3) = xs.segment<3>(3) + draw3(settings_.velocity_noise_std);
+  } else if (have_previous_position_) {
+    reading_.segment<3>(3) = (position_ - previous_position_) / (position_t_ - previous_position_t_);
+  } else {
+    reading_.segment<3>(3) = xs.segment<3>(3);  // no earlier position yet: the true velocity
+  }
+  have_previous_position_ = true;
+  position_index_ = sample;
+}
+
+// Attitude: Euler angles (A.8-A.10) plus noise, converted back to a quaternion (A.7); the sign
+// is kept on the side of the previous reading, as an estimator that tracks it would.
+void Sensors::read_attitude(double t) {
   const SensorChannel& ac = settings_.attitude;
-  const long ai = latest_index(ac, t);
-  if (ai >= 0 && ai > attitude_index_) {
-    Vec4 q = truth_at(sample_time(ac, ai)).segment<4>(9);
+  const long sample = latest_index(ac, t);
+  if (sample >= 0 && sample > attitude_index_) {
+    Vec4 q = truth_at(sample_time(ac, sample)).segment<4>(9);
     if (ac.noise_std > 0.0 || ac.limited()) {
       Vec3 eta = model::quaternion_to_euler(q) + draw3(ac.noise_std);
       if (ac.limited()) eta = limit(ac, eta, 2);
@@ -177,21 +186,23 @@ const Sensors::State& Sensors::measure(double t, const State& x) {
       if (q.dot(reading_.segment<4>(9)) < 0.0) q = -q;
     }
     reading_.segment<4>(9) = q;
-    attitude_index_ = ai;
-  } else if (ai < 0) {
+    attitude_index_ = sample;
+  } else if (sample < 0) {
     attitude_index_ = -1;
   }
+}
 
+// Body rates (the gyro) plus noise and bias, within the gyro's range.
+void Sensors::read_body_rates(double t) {
   const SensorChannel& rc = settings_.body_rates;
-  const long ri = latest_index(rc, t);
-  if (ri >= 0 && ri > rates_index_) {
-    const Vec3 w = truth_at(sample_time(rc, ri)).segment<3>(6) + draw3(rc.noise_std);
+  const long sample = latest_index(rc, t);
+  if (sample >= 0 && sample > rates_index_) {
+    const Vec3 w = truth_at(sample_time(rc, sample)).segment<3>(6) + draw3(rc.noise_std);
     reading_.segment<3>(6) = rc.limited() ? limit(rc, w, 3) : w;
-    rates_index_ = ri;
-  } else if (ri < 0) {
+    rates_index_ = sample;
+  } else if (sample < 0) {
     rates_index_ = -1;
   }
-  return reading_;
 }
 
 }  // namespace hexmpc::sim

@@ -86,6 +86,11 @@ class Sensors {
     State x;
   };
   State truth_at(double s) const;  // interpolated from the history
+  // The channels' readings at t, each when a new sample of its clock has come (into reading_).
+  void read_position(double t);
+  void read_attitude(double t);
+  void read_body_rates(double t);
+  Vec3 draw3(double std);  // three normal draws times std (none when std = 0)
   // Index of the latest sample instant <= (t - delay) on a channel's clock, -1 before the first.
   long latest_index(const SensorChannel& c, double t) const;
   double sample_time(const SensorChannel& c, long index) const;
