@@ -105,14 +105,14 @@ Samples draw_samples(const SweepSpec& spec) {
 // One point of the expansion: a scenario, a case (0: none), a grid point and a random sample.
 struct Point {
   const ScenarioSource& src;
-  int c;
-  std::size_t g;
-  std::size_t k;
+  int paper_case;          // 0: none
+  std::size_t grid_point;  // index into the grid (the last axis varies fastest)
+  std::size_t sample;      // index of the random sample
 };
 
-// Sets the values of grid point g (the last axis varies fastest); `where` gets "name=value" of each.
+// Sets the values of the grid point (the last axis varies fastest); `where` gets "name=value" of each.
 void apply_grid_point(RunSpec& run, std::string& where, const SweepSpec& spec, const Point& pt) {
-  std::size_t rest = pt.g;
+  std::size_t rest = pt.grid_point;
   std::vector<std::size_t> pick(spec.grid.size());
   for (std::size_t a = spec.grid.size(); a-- > 0;) {  // the last axis varies fastest
     pick[a] = rest % spec.grid[a].values.size();
@@ -129,7 +129,7 @@ void apply_grid_point(RunSpec& run, std::string& where, const SweepSpec& spec, c
 // Sets the values of random sample k (a number, or an array for a vector axis).
 void apply_random_sample(RunSpec& run, const SweepSpec& spec, const Point& pt, const Samples& samples) {
   for (std::size_t a = 0; a < spec.random.size() && spec.count > 0; ++a) {
-    const auto& vals = samples[pt.k][a];
+    const auto& vals = samples[pt.sample][a];
     const json v = vals.size() == 1 ? json(vals[0]) : json(vals);
     for (const auto& p : spec.random[a].pointers) set_value(run.doc, p, v, pt.src);
     for (double x : vals) run.parameters.push_back(format_number(x));
@@ -141,14 +141,14 @@ void apply_random_sample(RunSpec& run, const SweepSpec& spec, const Point& pt, c
 void apply_point(RunSpec& run, std::string& where, const SweepSpec& spec, const Point& pt,
                  const Samples& samples) {
   if (spec.scenario_axis) run.parameters.push_back(pt.src.label);
-  if (pt.c != 0) {
-    run.doc["failure"] = {{"case", pt.c}};
-    run.parameters.push_back(std::to_string(pt.c));
+  if (pt.paper_case != 0) {
+    run.doc["failure"] = {{"case", pt.paper_case}};
+    run.parameters.push_back(std::to_string(pt.paper_case));
   }
   for (const auto& [ptr, value] : spec.set) set_value(run.doc, ptr, value, pt.src);
   apply_grid_point(run, where, spec, pt);
   apply_random_sample(run, spec, pt, samples);
-  if (spec.count > 0) where += " sample " + std::to_string(pt.k);
+  if (spec.count > 0) where += " sample " + std::to_string(pt.sample);
   run.scenario = io::parse_scenario(run.doc, pt.src.file, pt.src.base_dir);
 }
 
@@ -177,7 +177,7 @@ RunSpec build_run(const SweepSpec& spec, const Point& pt, const Samples& samples
     apply_point(run, where, spec, pt, samples);
   } catch (const InputError& err) {
     std::string ctx = "run " + std::to_string(run.index) + " (scenario " + pt.src.label;
-    if (pt.c) ctx += ", case " + std::to_string(pt.c);
+    if (pt.paper_case) ctx += ", case " + std::to_string(pt.paper_case);
     throw InputError(spec.file, err.path(), err.message() + "; in " + ctx + where + ")");
   }
   run.id = hex16(fnv1a64(run.doc.dump()));

@@ -181,9 +181,9 @@ class Problem {
     const int nw = working_count();
     out.setZero(nw, 2 * nw);
     for (int j = 0; j < nw; ++j) {
-      const RotorRows g = Bounds::constraint_gradient(thrust_bounds_, rotor_stage(stage, j));
-      out(j, j) = g.r0;
-      out(j, nw + j) = g.r1;
+      const RotorRows gradient = Bounds::constraint_gradient(thrust_bounds_, rotor_stage(stage, j));
+      out(j, j) = gradient.r0;
+      out(j, nw + j) = gradient.r1;
     }
   }
 
@@ -258,14 +258,14 @@ class Problem {
   /// Start of the Newton solve (17), rotor by rotor (Bounds::initial_guess).
   StageVector initial_stage_guess() const {
     const int nw = working_count();
-    StageVector g(3 * nw);
+    StageVector guess(3 * nw);
     for (int j = 0; j < nw; ++j) {
       const RotorStage s = bounds_.initial_guess(thrust_bounds_, rotor_[j]);
-      g[j] = s.u;
-      g[nw + j] = s.a;
-      g[2 * nw + j] = s.b;
+      guess[j] = s.u;
+      guess[nw + j] = s.a;
+      guess[2 * nw + j] = s.b;
     }
-    return g;
+    return guess;
   }
 
  private:

@@ -25,9 +25,9 @@ class MatrixFreeGmres {
         V_(n, kmax + 1),
         Z_(right_preconditioned ? n : 0, right_preconditioned ? kmax : 0),
         H_(kmax + 1, kmax),
-        c_(kmax),
-        s_(kmax),
-        g_(kmax + 1),
+        cos_(kmax),
+        sin_(kmax),
+        rhs_(kmax + 1),
         y_(kmax),
         w_(n),
         r0_(n) {}
@@ -36,9 +36,10 @@ class MatrixFreeGmres {
   int kmax() const { return kmax_; }
 
   /// The heap bytes its storage holds: the basis V (n x kmax+1), Z = M^-1 V (n x kmax, when
-  /// right_preconditioned), the Hessenberg H (kmax+1 x kmax), the rotations c, s, g, y and w, r0.
+  /// right_preconditioned), the Hessenberg H (kmax+1 x kmax), the rotations cos, sin and the rotated
+  /// right-hand side, y and w, r0.
   std::size_t allocated_bytes() const {
-    const Eigen::Index doubles = V_.size() + Z_.size() + H_.size() + c_.size() + s_.size() + g_.size() +
+    const Eigen::Index doubles = V_.size() + Z_.size() + H_.size() + cos_.size() + sin_.size() + rhs_.size() +
                                  y_.size() + w_.size() + r0_.size();
     return sizeof(double) * static_cast<std::size_t>(doubles);
   }
@@ -90,8 +91,8 @@ class MatrixFreeGmres {
     result.initial_residual_norm = result.residual_norm = beta;
     if (!(beta > 0.0)) return result;  // exact, or non-finite (left for the caller to detect)
     V_.col(0) = w_ * (1.0 / beta);
-    g_.setZero();
-    g_[0] = beta;
+    rhs_.setZero();
+    rhs_[0] = beta;
     int k = 0;
     for (; k < kmax_; ++k) {
       if constexpr (preconditioned) {
@@ -107,40 +108,43 @@ class MatrixFreeGmres {
       H_(k + 1, k) = w_.norm();
       for (int j = 0; j < k; ++j) apply_rotation(j, H_(j, k), H_(j + 1, k));
       const double a = H_(k, k), h = H_(k + 1, k), r = std::hypot(a, h);
-      c_[k] = r > 0.0 ? a / r : 1.0;
-      s_[k] = r > 0.0 ? h / r : 0.0;
+      cos_[k] = r > 0.0 ? a / r : 1.0;
+      sin_[k] = r > 0.0 ? h / r : 0.0;
       H_(k, k) = r;
       H_(k + 1, k) = 0.0;
-      g_[k + 1] = -s_[k] * g_[k];
-      g_[k] = c_[k] * g_[k];
+      rhs_[k + 1] = -sin_[k] * rhs_[k];
+      rhs_[k] = cos_[k] * rhs_[k];
       if (!(h > 1e-14 * r) || k + 1 == kmax_) {  // lucky breakdown or last iteration
         ++k;
         break;
       }
       V_.col(k + 1) = w_ * (1.0 / h);
     }
-    // Back substitution H y = g on the k x k upper triangle, then x += V y (or Z y).
+    // Back substitution H y = rhs on the k x k upper triangle, then x += V y (or Z y).
     for (int i = k - 1; i >= 0; --i) {
-      double sum = g_[i];
+      double sum = rhs_[i];
       for (int j = i + 1; j < k; ++j) sum -= H_(i, j) * y_[j];
       y_[i] = sum / H_(i, i);
     }
     const Eigen::MatrixXd& basis = preconditioned ? Z_ : V_;
     for (int j = 0; j < k; ++j) x += y_[j] * basis.col(j);
     result.iterations = k;
-    result.residual_norm = std::abs(g_[k]);
+    result.residual_norm = std::abs(rhs_[k]);
     return result;
   }
 
   void apply_rotation(int j, double& a, double& b) const {
-    const double t = c_[j] * a + s_[j] * b;
-    b = -s_[j] * a + c_[j] * b;
+    const double t = cos_[j] * a + sin_[j] * b;
+    b = -sin_[j] * a + cos_[j] * b;
     a = t;
   }
 
   int n_, kmax_;
   Eigen::MatrixXd V_, Z_, H_;  // Z_ = M^-1 V (right-preconditioned solves only)
-  Eigen::VectorXd c_, s_, g_, y_, w_, r0_;
+  // The Givens rotations (cos_k, sin_k) that make H upper triangular, the right-hand side beta e_1
+  // they rotate (|rhs_k| is the residual after k iterations), the least-squares solution y, the
+  // Arnoldi work vector w and the initial residual r0.
+  Eigen::VectorXd cos_, sin_, rhs_, y_, w_, r0_;
 };
 
 }  // namespace hexmpc::solver
