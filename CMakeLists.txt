@@ -156,12 +156,13 @@ if(HEXMPC_BUILD_TESTS)
   # The solver's memory test counts the bytes its construction asks malloc for, with malloc and
   # operator new replaced in its own binary.
   list(FILTER HEXMPC_TEST_SOURCES EXCLUDE REGEX ".*/test_solver_memory\\.cpp$")
-  add_executable(hexmpc_memory_tests tests/solver/test_solver_memory.cpp)
+  list(FILTER HEXMPC_TEST_SOURCES EXCLUDE REGEX ".*/support/new_via_malloc\\.cpp$")  # theirs alone
+  add_executable(hexmpc_memory_tests tests/solver/test_solver_memory.cpp tests/support/new_via_malloc.cpp)
   target_include_directories(hexmpc_memory_tests PRIVATE tests)
   target_link_libraries(hexmpc_memory_tests PRIVATE hexmpc_core GTest::gtest GTest::gtest_main)
   target_compile_definitions(hexmpc_memory_tests PRIVATE HEXMPC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(hexmpc_memory_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES LABELS unit)
-  add_executable(hexmpc_no_malloc_tests tests/solver/test_cgmres_no_malloc.cpp)
+  add_executable(hexmpc_no_malloc_tests tests/solver/test_cgmres_no_malloc.cpp tests/support/new_via_malloc.cpp)
   target_include_directories(hexmpc_no_malloc_tests PRIVATE tests)
   target_link_libraries(hexmpc_no_malloc_tests PRIVATE hexmpc_core GTest::gtest GTest::gtest_main)
   gtest_discover_tests(hexmpc_no_malloc_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES LABELS unit)

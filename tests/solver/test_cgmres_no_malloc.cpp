@@ -3,7 +3,8 @@
 // variant. Two independent checks, both armed only around update():
 //  - Eigen's EIGEN_RUNTIME_NO_MALLOC. Under NDEBUG eigen_assert is a no-op, so this TU defines
 //    eigen_assert to count failures instead. It must come before any header that includes Eigen.
-//  - A replacement global operator new that counts calls while armed (std::vector, new, ...).
+//  - The replacement global operator new (support/new_via_malloc.cpp) counts calls while armed
+//    (std::vector, new, ...).
 // ODR: other TUs instantiate the same Eigen templates without the check, and the linker may keep
 // their copies. The solver here runs on model types local to this TU (NoMallocModel<M>), so every
 // solver and Problem function is this TU's own instantiation, and a positive control (a dynamic
@@ -21,42 +22,15 @@ void hexmpc_test_count_eigen_assert_failure();
 #include <vector>
 
 #include "solver/cgmres_solver.hpp"
+#include "support/new_via_malloc.hpp"
 #include "support/paper_case1.hpp"
 #include "support/registry_types.hpp"
 
 namespace {
 int g_eigen_assert_failures = 0;
-bool g_count_new = false;
-int g_new_calls = 0;
 }  // namespace
 
 void hexmpc_test_count_eigen_assert_failure() { ++g_eigen_assert_failures; }
-
-void* operator new(std::size_t n) {
-  if (g_count_new) ++g_new_calls;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return ::operator new(n); }
-// The nothrow forms too, so that every new of this binary pairs with the free() below (with only
-// the throwing forms replaced, AddressSanitizer reports std::get_temporary_buffer's nothrow new
-// freed by this delete as an alloc-dealloc mismatch).
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  if (g_count_new) ++g_new_calls;
-  return std::malloc(n == 0 ? 1 : n);
-}
-void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return ::operator new(n, t); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
-// GCC 12 at -O1 and above (the sanitizer build of scripts/ci-sanitize.sh) inlines these and warns
-// that free() releases what operator new returned; here operator new is malloc, so they match.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace hexmpc {
 namespace {
@@ -83,27 +57,27 @@ class Armed {
  public:
   Armed() {
     g_eigen_assert_failures = 0;
-    g_new_calls = 0;
+    test::operator_new_calls = 0;
     Eigen::internal::set_is_malloc_allowed(false);
-    g_count_new = true;
+    test::count_operator_new = true;
   }
   ~Armed() {
-    g_count_new = false;
+    test::count_operator_new = false;
     Eigen::internal::set_is_malloc_allowed(true);
   }
 };
 
 TEST(CgmresNoMalloc, PositiveControlCatchesAllocations) {
-  const int n = 1000 + static_cast<int>(g_new_calls);  // a runtime size
+  const int n = 1000 + static_cast<int>(test::operator_new_calls);  // a runtime size
   {
     Armed armed;
     Eigen::VectorXd v(n);
     v.setZero();
     int* volatile p = new int[64];  // volatile: the allocation cannot be elided
     delete[] p;
-    g_count_new = false;
+    test::count_operator_new = false;
     EXPECT_GE(g_eigen_assert_failures, 1) << "EIGEN_RUNTIME_NO_MALLOC is not live in this TU";
-    EXPECT_GE(g_new_calls, 1) << "the operator new counter is not live";
+    EXPECT_GE(test::operator_new_calls, 1) << "the operator new counter is not live";
   }
 }
 
@@ -126,7 +100,7 @@ void expect_updates_do_not_allocate(const solver::SolverSettings& s, const Plant
       Armed armed;
       r = solver.update(k * s.dt, x);
       eigen_failures += g_eigen_assert_failures;
-      new_calls += g_new_calls;
+      new_calls += test::operator_new_calls;
     }
     ASSERT_EQ(r.status, solver::UpdateStatus::ok) << "update " << k;
     typename Model::State dx;

@@ -5,10 +5,10 @@
 // built solver, and both equal the heap bytes its construction really asked for.
 //
 // The real allocations are counted in this executable of its own (CMakeLists.txt), which replaces
-// malloc, calloc, realloc and free (forwarding to glibc's __libc_* functions) and the global
-// operator new and delete (through that malloc). Counting malloc is needed: Eigen's dense storage
-// calls std::malloc, not operator new; std::vector's goes through operator new. The count is of
-// the bytes requested, live at the end of the construction (freed temporaries subtracted), so the
+// malloc, calloc, realloc and free (forwarding to glibc's __libc_* functions); its global
+// operator new and delete go through that malloc (support/new_via_malloc.cpp). Counting malloc is needed:
+// Eigen's dense storage calls std::malloc, not operator new; std::vector's goes through operator new. The
+// count is of the bytes requested, live at the end of the construction (freed temporaries subtracted), so the
 // margin is 0: Eigen and std::vector request exactly size() * sizeof(element) for these buffers.
 // glibc's own per-block overhead (an 8-byte header, rounding to 16 bytes, pages for mmapped
 // blocks) is the allocator's, not a request, and is not counted by either side. Under
@@ -116,22 +116,6 @@ void free(void* p) noexcept {
 }
 }  // extern "C"
 
-void* operator new(std::size_t n) {
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return ::operator new(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return std::malloc(n == 0 ? 1 : n); }
-void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return ::operator new(n, t); }
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 #endif
 
 namespace hexmpc::solver {
