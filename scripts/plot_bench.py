@@ -62,30 +62,58 @@ def quantile(row, p):
     return float(np.interp(p, q["p"], q["us"]))
 
 
-def main(argv=None):
+def parse_args(argv):
+    """The command line (BENCH, --out, --name, --formats, --quiet)."""
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("bench", help="bench.json, bench.csv or their directory")
     ap.add_argument("--out", help="output directory (default: the bench file's directory)")
     ap.add_argument("--name", default="bench", help="file name stem (default %(default)s)")
     ap.add_argument("--formats", default="png,pdf")
     ap.add_argument("--quiet", "-q", action="store_true")
-    a = ap.parse_args(argv)
-    formats = pc.parse_formats(a.formats)
-    rows, settings, software, path = load(a.bench)
-    if not rows:
-        raise SystemExit("plot_bench.py: %s: no results" % path)
-    cases = []
-    for r in rows:
-        if r["scenario"] not in cases:
-            cases.append(r["scenario"])
-    models = []
-    for r in rows:
-        if r["model"] not in models:
-            models.append(r["model"])
-    by = {(r["scenario"], r["model"]): r for r in rows}
+    return ap.parse_args(argv)
 
-    fig, (ax, ax2) = plt.subplots(1, 2, figsize=SIZE, gridspec_kw={"width_ratios": [2.2, 1]})
-    fig.subplots_adjust(left=0.07, right=0.98, top=0.8, bottom=0.12, wspace=0.2)
+
+def in_order(rows, key):
+    """The distinct values of row[key] in the order they first appear."""
+    seen = []
+    for r in rows:
+        if r[key] not in seen:
+            seen.append(r[key])
+    return seen
+
+
+def ended_normally(r):
+    """Whether every run of a bench row ran to the end (and so timed every update)."""
+    return all(s in ENDED_NORMALLY for s in r.get("statuses", []))
+
+
+def draw_update_times(ax, r, x, width, col, ok):
+    """One case and model on the left panel: box p25-p75 with whiskers p5-p95 and a dot at p99 (or a
+    bar from the median to p99 without quantiles), the median line, the max cross, statuses if not ok."""
+    if "quantiles_us" in r:
+        q25, q75 = quantile(r, 0.25), quantile(r, 0.75)
+        q01, q99 = quantile(r, 0.05), quantile(r, 0.95)
+        ax.add_patch(plt.Rectangle((x - 0.4 * width, q25), 0.8 * width, q75 - q25, fc=col,
+                                   alpha=0.35 if ok else 0.12, ec=col, hatch=None if ok else "///"))
+        ax.plot([x, x], [q01, q25], color=col, lw=0.9)
+        ax.plot([x, x], [q75, q99], color=col, lw=0.9)
+        ax.plot([x - 0.25 * width, x + 0.25 * width], [q01, q01], color=col, lw=0.9)
+        ax.plot([x - 0.25 * width, x + 0.25 * width], [q99, q99], color=col, lw=0.9)
+        ax.plot([x], [quantile(r, 0.99)], "o", color=col, ms=3)
+    else:
+        ax.plot([x, x], [r["median_us"], r["p99_us"]], color=col, lw=4, alpha=0.35 if ok else 0.15,
+                solid_capstyle="butt")
+        ax.plot([x - 0.3 * width, x + 0.3 * width], [r["p99_us"]] * 2, color=col, lw=1)
+    ax.plot([x - 0.4 * width, x + 0.4 * width], [r["median_us"]] * 2, color="k", lw=1.4)
+    ax.plot([x], [r["max_us"]], "x", color=col, ms=4)
+    if not ok:
+        ax.text(x, r["max_us"] * 1.3, "|".join(r.get("statuses", [])), ha="center",
+                va="bottom", fontsize=6, color="#c0392b", rotation=90)
+
+
+def update_time_panel(ax, rows, by, cases, models):
+    """Left panel: the distribution of the time per update per case and model, log scale, with dt
+    and the paper's times."""
     width = 0.8 / max(1, len(models))
     have_q = any("quantiles_us" in r for r in rows)
     for mi, m in enumerate(models):
@@ -94,27 +122,7 @@ def main(argv=None):
             if r is None:
                 continue
             x = ci - 0.4 + width * (mi + 0.5)
-            col = COLOURS.get(m, "#555555")
-            ok = all(s in ENDED_NORMALLY for s in r.get("statuses", []))
-            if "quantiles_us" in r:
-                q25, q75 = quantile(r, 0.25), quantile(r, 0.75)
-                q01, q99 = quantile(r, 0.05), quantile(r, 0.95)
-                ax.add_patch(plt.Rectangle((x - 0.4 * width, q25), 0.8 * width, q75 - q25, fc=col,
-                                           alpha=0.35 if ok else 0.12, ec=col, hatch=None if ok else "///"))
-                ax.plot([x, x], [q01, q25], color=col, lw=0.9)
-                ax.plot([x, x], [q75, q99], color=col, lw=0.9)
-                ax.plot([x - 0.25 * width, x + 0.25 * width], [q01, q01], color=col, lw=0.9)
-                ax.plot([x - 0.25 * width, x + 0.25 * width], [q99, q99], color=col, lw=0.9)
-                ax.plot([x], [quantile(r, 0.99)], "o", color=col, ms=3)
-            else:
-                ax.plot([x, x], [r["median_us"], r["p99_us"]], color=col, lw=4, alpha=0.35 if ok else 0.15,
-                        solid_capstyle="butt")
-                ax.plot([x - 0.3 * width, x + 0.3 * width], [r["p99_us"]] * 2, color=col, lw=1)
-            ax.plot([x - 0.4 * width, x + 0.4 * width], [r["median_us"]] * 2, color="k", lw=1.4)
-            ax.plot([x], [r["max_us"]], "x", color=col, ms=4)
-            if not ok:
-                ax.text(x, r["max_us"] * 1.3, "|".join(r.get("statuses", [])), ha="center",
-                        va="bottom", fontsize=6, color="#c0392b", rotation=90)
+            draw_update_times(ax, r, x, width, COLOURS.get(m, "#555555"), ended_normally(r))
     for m in models:
         ax.plot([], [], "s", color=COLOURS.get(m, "#555555"), alpha=0.5, ms=8, label=m)
     ax.plot([], [], "-", color="k", lw=1.4, label="median")
@@ -138,11 +146,13 @@ def main(argv=None):
     lo, hi = ax.get_ylim()
     ax.set_ylim(lo, hi * 6)
 
-    # Ratio panel.
+
+def ratio_panel(ax2, by, cases, models):
+    """Right panel: median quaternion / median Euler per case against the paper's 0.8; * marks a case
+    with a run that ended early."""
     ratios = [pc.to_float(by[(c, models[0])].get("ratio_quaternion_over_euler_median")) if (c, models[0]) in by
               else math.nan for c in cases]
-    okcase = [all(all(s in ENDED_NORMALLY for s in by[(c, m)].get("statuses", []))
-                  for m in models if (c, m) in by) for c in cases]
+    okcase = [all(ended_normally(by[(c, m)]) for m in models if (c, m) in by) for c in cases]
     x = np.arange(len(cases))
     ax2.bar(x, ratios, 0.6, color=["#2a9d3f" if r < 1 else "#c0392b" for r in np.nan_to_num(ratios, nan=1)],
             alpha=0.75, hatch=None)
@@ -161,15 +171,34 @@ def main(argv=None):
     ax2.legend(loc="lower right", fontsize=7)
     ax2.grid(axis="x", visible=False)
 
+
+def title_lines(settings, software, path):
+    """The figure's title: what was timed, the bench settings and machine, the caveat on the paper's times."""
     n = settings.get("repeat")
-    title = ["hexmpc bench: time per C/GMRES update (steady clock, update() only, plant excluded), "
-             "quaternion vs Euler attitude model",
-             "%s; %s" % (("%s runs per case and model, interleaved, %s s each, first %s updates discarded" %
-                          (n, settings.get("duration"), settings.get("warmup"))) if n else os.path.basename(path),
-                         ", ".join(v for v in (software.get("cpu_model"), software.get("compiler"),
-                                               software.get("build_type")) if v) or "machine unknown"),
-             "the paper's times are from an Intel i5-5350U (AutoGenU code); only the ratio compares across machines"]
-    fig.suptitle("\n".join(title), fontsize=8.5, x=0.01, y=0.99, ha="left", va="top")
+    return ["hexmpc bench: time per C/GMRES update (steady clock, update() only, plant excluded), "
+            "quaternion vs Euler attitude model",
+            "%s; %s" % (("%s runs per case and model, interleaved, %s s each, first %s updates discarded" %
+                         (n, settings.get("duration"), settings.get("warmup"))) if n else os.path.basename(path),
+                        ", ".join(v for v in (software.get("cpu_model"), software.get("compiler"),
+                                              software.get("build_type")) if v) or "machine unknown"),
+            "the paper's times are from an Intel i5-5350U (AutoGenU code); only the ratio compares across machines"]
+
+
+def main(argv=None):
+    a = parse_args(argv)
+    formats = pc.parse_formats(a.formats)
+    rows, settings, software, path = load(a.bench)
+    if not rows:
+        raise SystemExit("plot_bench.py: %s: no results" % path)
+    cases = in_order(rows, "scenario")
+    models = in_order(rows, "model")
+    by = {(r["scenario"], r["model"]): r for r in rows}
+
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=SIZE, gridspec_kw={"width_ratios": [2.2, 1]})
+    fig.subplots_adjust(left=0.07, right=0.98, top=0.8, bottom=0.12, wspace=0.2)
+    update_time_panel(ax, rows, by, cases, models)
+    ratio_panel(ax2, by, cases, models)
+    fig.suptitle("\n".join(title_lines(settings, software, path)), fontsize=8.5, x=0.01, y=0.99, ha="left", va="top")
     out = a.out or os.path.dirname(os.path.abspath(path))
     pc.save(fig, out, a.name, formats, a.quiet)
     return 0
