@@ -30,8 +30,8 @@ import textwrap
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import _plotcommon as pc  # noqa: E402  (re-executes with /usr/bin/python3 when matplotlib is missing)
-from _plotcommon import np, plt  # noqa: E402
-from _plotcommon import get, unwrap_finite  # noqa: E402
+from _plotcommon import get, np, plt, unwrap_finite  # noqa: E402
+from _trace_marks import axes_top, failure_time, mark_end, mark_events, mark_nonfinite, pi_label, xlim_for, yaw_rate_reference  # noqa: E402
 
 STATE_SIZE = (8.0, 10.0)
 INPUT_SIZE = (9.0, 10.0)
@@ -124,111 +124,6 @@ def wrap_join(parts, width):
     return lines
 
 
-def mark_end(axes, summary, t, t_dur):
-    """Vertical marks: where the run ended early and where values became non-finite."""
-    notes = []
-    if summary is not None:
-        status = summary.get("status", "")
-        t_end = get(summary, "ended_at", "t")
-        if status not in pc.OK_STATUSES and status != "" and isinstance(t_end, (int, float)):
-            for ax in axes:
-                ax.axvline(t_end, color="#c0392b", lw=1.0, ls="-", alpha=0.8)
-            dur = get(summary, "scenario", "simulation", "duration")
-            notes.append("%s at t = %.4g s" % (status, t_end) +
-                         (" of %.4g s" % dur if isinstance(dur, (int, float)) else ""))
-    return notes
-
-
-def mark_events(axes, summary):
-    """In-flight failure (Sec. 5): the failure time and the controller switch, when the summary has them."""
-    ev = get(summary, "events") if summary else None
-    if not isinstance(ev, dict):
-        return []
-    notes = []
-    tf = get(ev, "failure", "time")
-    if isinstance(tf, (int, float)) and tf > 0:
-        rotors = get(ev, "failure", "rotors", default=[])
-        for ax in axes:
-            ax.axvline(tf, color="k", lw=0.9, ls="-.")
-        notes.append("rotor%s %s stop%s at t = %.4g s" % ("s" if len(rotors) > 1 else "",
-                                                          ", ".join(str(r) for r in rotors),
-                                                          "" if len(rotors) > 1 else "s", tf))
-    ts = get(ev, "controller_switch", "switched_at")
-    if isinstance(ts, (int, float)):
-        for ax in axes:
-            ax.axvline(ts, color="#2a6fdb", lw=0.9, ls="-.")
-        notes.append("controller switch at t = %.4g s" % ts)
-    elif get(ev, "controller_switch") is not None:
-        notes.append("no controller switch before the run ended")
-    lost = get(ev, "after_failure", "lost_control")
-    if lost is True:
-        notes.append("lost control (%s)" % get(ev, "after_failure", "lost_control_by", default="?"))
-    held = get(ev, "hold", "held")
-    if held is not None:
-        notes.append("position held" if held else "position not held")
-    return notes
-
-
-def failure_time(summary):
-    tf = get(summary, "events", "failure", "time") if summary else None
-    if not isinstance(tf, (int, float)):
-        tf = get(summary, "scenario", "failure", "time") if summary else None
-    return tf if isinstance(tf, (int, float)) and tf > 0 else 0.0
-
-
-def mark_nonfinite(axes, t, first_bad, summary):
-    if first_bad is None:
-        return None
-    tb = t[first_bad]
-    for ax in axes:
-        ax.axvspan(tb, max(tb, t[-1]) if t[-1] > tb else tb + 1e-9, color="#c0392b", alpha=0.12, lw=0)
-        ax.axvline(tb, color="#c0392b", lw=0.8, ls=":")
-    status = summary.get("status") if summary else None
-    note = "non-finite values from t = %.4g s" % tb
-    if status in pc.OK_STATUSES:
-        note += " although the summary says %s: trace and summary disagree" % status
-        sys.stderr.write("plot_trace.py: warning: %s\n" % note)
-    return note
-
-
-def xlim_for(t, sc):
-    """[0, duration]; a run that ended before half its duration gets [0, 1.05 t_end] (the
-    annotation says where it ended), so that its samples are not squeezed into a sliver."""
-    dur = get(sc, "simulation", "duration")
-    t_last = float(t[-1]) if len(t) else 0.0
-    hi = dur if isinstance(dur, (int, float)) and dur > 0 else t_last
-    if t_last < 0.5 * hi and t_last > 0:
-        hi = 1.05 * t_last
-    return 0.0, max(hi, t_last, 1e-3)
-
-
-def yaw_rate_reference(summary, t):
-    w3 = get(summary, "controller", "yaw_rate_reference", "w3bar")
-    t_mid = get(summary, "controller", "yaw_rate_reference", "t_mid", default=2.0)
-    if not isinstance(w3, (int, float)):
-        w3 = get(summary, "scenario", "cost", "yaw_rate_reference", "w3bar")
-        t_mid = get(summary, "scenario", "cost", "yaw_rate_reference", "t_mid", default=2.0)
-    if not isinstance(w3, (int, float)):
-        return None
-    return w3 / (1.0 + np.exp(-(t - t_mid)))
-
-
-def axes_top(title):
-    """Top of the axes (figure fraction) below a title of len(title) lines at 8.5 pt in a 10 in figure."""
-    return 0.985 - 0.0125 * len(title) - 0.02
-
-
-def pi_label(k):
-    """k (a multiple of 1/2) times pi as tick text."""
-    if k == 0:
-        return "0"
-    n2 = int(round(2 * k))
-    if n2 % 2:
-        return "%s$\\pi$/2" % ("-" if n2 == -1 else "" if n2 == 1 else str(n2))
-    n = n2 // 2
-    return "$\\pi$" if n == 1 else "$-\\pi$" if n == -1 else "%d$\\pi$" % n
-
-
 def binned(t, v, nbins):
     """Per-bin (centre, median, p99, max) of v over nbins equal-count bins of samples."""
     n = len(v)
@@ -306,15 +201,50 @@ def state_figure(cols, data, summary, sc, title, first_bad):
     return fig
 
 
-def input_figure(cols, data, summary, sc, title, first_bad):
+def rotor_panel(ax, i, t, u, cmd, bounds, u_ref, stopped, held, tf_fail):
+    """Rotor i's thrust panel: applied (and clipped commanded) thrust with u_min, u_max and u_ref, or the
+    note that the rotor is stopped (grey from the failure time when it stops in flight)."""
+    u_min, u_max = bounds
+    if u_min is not None and u_max is not None:
+        pad = 0.08 * (u_max - u_min)
+        ax.set_ylim(u_min - pad, u_max + pad)
+    if i in stopped and tf_fail <= 0:
+        ax.set_facecolor("#eeeeee")
+        ax.text(0.5, 0.5, "rotor %d stopped\n(thrust %s)" % (i, "held at u_min" if held else "0"),
+                transform=ax.transAxes, ha="center", va="center", fontsize=11, color="#555555")
+        if u is not None:
+            ax.plot(t, u, color="#777777", lw=0.8)
+    elif u is not None:
+        if i in stopped:
+            ax.axvspan(tf_fail, max(t[-1], tf_fail), color="#dddddd", lw=0, zorder=0)
+            ax.text(0.98, 0.5, "stopped from t = %.4g s\n(thrust %s)" % (tf_fail, "u_min" if held else "0"),
+                    transform=ax.transAxes, ha="right", va="center", fontsize=9, color="#555555")
+        if cmd is not None:
+            clipped = np.isfinite(cmd) & np.isfinite(u) & (np.abs(cmd - u) > 1e-12)
+            if clipped.any():
+                ax.plot(t, np.where(clipped | np.roll(clipped, 1) | np.roll(clipped, -1), cmd, np.nan),
+                        color="#ff7f0e", lw=0.7, label="commanded (clipped)")
+        ax.plot(t, u, color="#1f77b4", lw=0.9, label="applied thrust")
+        if u_min is not None:
+            ax.axhline(u_min, color="k", lw=0.8, ls="--", label="$u_{min}$, $u_{max}$")
+        if u_max is not None:
+            ax.axhline(u_max, color="k", lw=0.8, ls="--")
+        if u_ref is not None and len(u_ref) >= i:
+            ax.axhline(u_ref[i - 1], color="#2ca02c", lw=0.8, ls=":", label="$u_{ref}$")
+        if u_min is not None and u_max is not None:
+            fin = u[np.isfinite(u)]
+            lo = min(u_min - pad, fin.min() if fin.size else u_min)
+            hi = max(u_max + pad, fin.max() if fin.size else u_max)
+            ax.set_ylim(max(lo, u_min - 4 * (u_max - u_min)), min(hi, u_max + 4 * (u_max - u_min)))
+    ax.set_title("rotor %d" % i, loc="left", pad=2)
+    ax.set_ylabel("thrust [N]")
+
+
+def rotor_panels(fig, gs, top, cols, summary, sc):
+    """The six thrust panels (rows 0-2 of gs), with the legend of the first working rotor's; returns them."""
     t = cols["t"]
-    fig = plt.figure(figsize=INPUT_SIZE)
-    top = axes_top(title) - 0.015
-    gs = fig.add_gridspec(4, 2, left=0.08, right=0.98, top=top, bottom=0.06, hspace=0.32, wspace=0.18,
-                          height_ratios=[1, 1, 1, 0.9])
     air = sc.get("airframe", {}) if sc else {}
-    u_min = air.get("u_min")
-    u_max = air.get("u_max")
+    bounds = (air.get("u_min"), air.get("u_max"))
     fail = sc.get("failure", {}) if sc else {}
     stopped = set(fail.get("stopped_rotors", []))
     held = fail.get("stopped_thrust") == "u_min"
@@ -327,47 +257,16 @@ def input_figure(cols, data, summary, sc, title, first_bad):
     for i in range(1, 7):
         ax = fig.add_subplot(gs[(i - 1) // 2, (i - 1) % 2], sharex=axes[0] if axes else None)
         axes.append(ax)
-        u = cols.get("u%d" % i)
-        if u_min is not None and u_max is not None:
-            pad = 0.08 * (u_max - u_min)
-            ax.set_ylim(u_min - pad, u_max + pad)
-        if i in stopped and tf_fail <= 0:
-            ax.set_facecolor("#eeeeee")
-            ax.text(0.5, 0.5, "rotor %d stopped\n(thrust %s)" % (i, "held at u_min" if held else "0"),
-                    transform=ax.transAxes, ha="center", va="center", fontsize=11, color="#555555")
-            if u is not None:
-                ax.plot(t, u, color="#777777", lw=0.8)
-        elif u is not None:
-            if i in stopped:
-                ax.axvspan(tf_fail, max(t[-1], tf_fail), color="#dddddd", lw=0, zorder=0)
-                ax.text(0.98, 0.5, "stopped from t = %.4g s\n(thrust %s)" % (tf_fail, "u_min" if held else "0"),
-                        transform=ax.transAxes, ha="right", va="center", fontsize=9, color="#555555")
-            cmd = cols.get("u%d_cmd" % i)
-            if cmd is not None:
-                clipped = np.isfinite(cmd) & np.isfinite(u) & (np.abs(cmd - u) > 1e-12)
-                if clipped.any():
-                    ax.plot(t, np.where(clipped | np.roll(clipped, 1) | np.roll(clipped, -1), cmd, np.nan),
-                            color="#ff7f0e", lw=0.7, label="commanded (clipped)")
-            ax.plot(t, u, color="#1f77b4", lw=0.9, label="applied thrust")
-            if u_min is not None:
-                ax.axhline(u_min, color="k", lw=0.8, ls="--", label="$u_{min}$, $u_{max}$")
-            if u_max is not None:
-                ax.axhline(u_max, color="k", lw=0.8, ls="--")
-            if u_ref is not None and len(u_ref) >= i:
-                ax.axhline(u_ref[i - 1], color="#2ca02c", lw=0.8, ls=":", label="$u_{ref}$")
-            if u_min is not None and u_max is not None:
-                fin = u[np.isfinite(u)]
-                lo = min(u_min - pad, fin.min() if fin.size else u_min)
-                hi = max(u_max + pad, fin.max() if fin.size else u_max)
-                ax.set_ylim(max(lo, u_min - 4 * (u_max - u_min)), min(hi, u_max + 4 * (u_max - u_min)))
-        ax.set_title("rotor %d" % i, loc="left", pad=2)
-        ax.set_ylabel("thrust [N]")
+        rotor_panel(ax, i, t, cols.get("u%d" % i), cols.get("u%d_cmd" % i), bounds, u_ref, stopped, held, tf_fail)
         if i == min(set(range(1, 7)) - stopped, default=0):
             handles, labels = ax.get_legend_handles_labels()
             fig.legend(handles, labels, loc="lower right", bbox_to_anchor=(0.98, top + 0.012), ncol=4, fontsize=7,
                        frameon=False)
-    # Solver panels.
-    ax_f = fig.add_subplot(gs[3, 0], sharex=axes[0])
+    return axes
+
+
+def opt_error_panel(ax_f, t, cols, sc):
+    """The optimality error ||F|| against time (log scale), with residual_limit when it comes close."""
     if "opt_error" in cols:
         f = cols["opt_error"]
         ax_f.semilogy(t, np.where(f > 0, f, np.nan), color="#8e44ad", lw=0.8)
@@ -378,7 +277,10 @@ def input_figure(cols, data, summary, sc, title, first_bad):
             ax_f.legend(loc="lower right", fontsize=7)
     else:
         ax_f.text(0.5, 0.5, "no opt_error column", transform=ax_f.transAxes, ha="center", va="center")
-    ax_u = fig.add_subplot(gs[3, 1], sharex=axes[0])
+
+
+def update_time_panel(ax_u, t, cols, sc):
+    """The time per controller update in 200 time bins (median, p99, max), its median and dt."""
     if "update_us" in cols:
         us = cols["update_us"]
         tb, b_med, b_p99, b_max = binned(t, us, 200)
@@ -395,6 +297,20 @@ def input_figure(cols, data, summary, sc, title, first_bad):
         ax_u.set_title("time per update [us], in %d time bins" % len(tb), loc="left", pad=2)
     else:
         ax_u.text(0.5, 0.5, "no update_us column", transform=ax_u.transAxes, ha="center", va="center")
+
+
+def input_figure(cols, data, summary, sc, title, first_bad):
+    t = cols["t"]
+    fig = plt.figure(figsize=INPUT_SIZE)
+    top = axes_top(title) - 0.015
+    gs = fig.add_gridspec(4, 2, left=0.08, right=0.98, top=top, bottom=0.06, hspace=0.32, wspace=0.18,
+                          height_ratios=[1, 1, 1, 0.9])
+    axes = rotor_panels(fig, gs, top, cols, summary, sc)
+    # Solver panels.
+    ax_f = fig.add_subplot(gs[3, 0], sharex=axes[0])
+    opt_error_panel(ax_f, t, cols, sc)
+    ax_u = fig.add_subplot(gs[3, 1], sharex=axes[0])
+    update_time_panel(ax_u, t, cols, sc)
     for ax in (ax_f, ax_u):
         ax.set_xlabel("t [s]")
     axes[0].set_xlim(*xlim_for(t, sc))
