@@ -51,6 +51,8 @@ const std::vector<Metric>& metrics() {
       {"initial_opt_error", "/controller/initial_solve/optimality_error"},
       {"max_opt_error", "/controller/max_opt_error"},
       {"max_opt_error_t", "/controller/max_opt_error_t"},
+      {"gmres_iterations_mean", "/controller/gmres/iterations_mean"},
+      {"gmres_not_reached", "/controller/gmres/not_reached"},  // empty without gmres_tolerance
       {"plant_steps", "/integrator/steps"},
       // The residual safeguard, or the converged reference's solves: empty when neither ran.
       {"safeguard_samples", "/controller/safeguard/samples"},

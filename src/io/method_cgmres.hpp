@@ -18,10 +18,12 @@ struct ControllerMethod;
 /// the attitude model and the bound formulation with its settings. Names: sim/registry.hpp.
 struct CgmresSection {
   sim::AttitudeModel model = sim::AttitudeModel::quaternion;
-  solver::SolverSettings solver;  // N, T_f, alpha, zeta, kmax, fd_step, Newton start-up, residual_limit, preconditioner; dt = /controller/dt
-  ocp::BoundFormulation bounds = ocp::BoundFormulation::dummy;  // "dummy" (the paper's (19)) | "fischer_burmeister"
-  ocp::BoundSettings bound_settings;                              // fb_smoothing
-  model::ModelSettings model_settings;                            // quaternion_stabilisation
+  solver::SolverSettings solver;  // N, T_f, alpha, zeta, kmax, fd_step, Newton start-up, residual_limit,
+                                  // preconditioner; dt = /controller/dt
+  ocp::BoundFormulation bounds =
+      ocp::BoundFormulation::dummy;     // "dummy" (the paper's (19)) | "fischer_burmeister"
+  ocp::BoundSettings bound_settings;    // fb_smoothing
+  model::ModelSettings model_settings;  // quaternion_stabilisation
 };
 
 /// Its entry of the method table.
@@ -58,6 +60,14 @@ inline const std::array kSolver{
                                  "stabilisation zeta of the continuation (14) [1/s]"),
     field<&SolverSettings::kmax>("kmax", Range::integer, 1, 1000000, "GMRES iterations per update (Table 5)")
         .accepts("integer 1..dim U"),
+    field<&SolverSettings::gmres_tolerance>(
+        "gmres_tolerance", Range::non_negative, 0, 0,
+        "0: GMRES runs kmax iterations per update (the paper's). In (0, 1): it stops after the "
+        "iteration whose residual ||b - A U_dot|| of (15) (the Givens recurrence's, no extra product) is at "
+        "most this fraction of the initial one ||b - A U_dot_0|| (U_dot_0: the previous update's U_dot), "
+        "kmax being the cap. The trace gains `gmres_iterations`; the summary's `/controller/gmres` gives the "
+        "mean, least and most iterations and `not_reached`, the updates that stopped at kmax above it")
+        .accepts("0 (off) or a number in (0, 1)"),
     field<&SolverSettings::fd_step>(
         "fd_step", Range::positive, 0, 0,
         "forward-difference step h of the continuation products (not given by the paper)"),

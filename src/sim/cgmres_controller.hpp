@@ -38,6 +38,7 @@ class CgmresControllerBase : public Controller {
     for (int i = 0; i < kRotorCount; ++i) out.put(last_dummy_[i]);
     out.put(last_opt_error_);
     out.put(last_update_us_);
+    if (gmres_tolerance_) out.put(last_gmres_iterations_);
     if (with_corrections_) {
       out.put(last_newton_steps_);
       out.put(last_corrected_opt_error_);
@@ -52,14 +53,15 @@ class CgmresControllerBase : public Controller {
   explicit CgmresControllerBase(const solver::SolverSettings& settings, std::string_view dummy_unit)
       : columns_(cgmres_trace_columns(settings, dummy_unit)),
         with_corrections_(solver::corrections_enabled(settings)),
-        multiple_shooting_(settings.shooting == solver::Shooting::multiple) {
+        multiple_shooting_(settings.shooting == solver::Shooting::multiple),
+        gmres_tolerance_(settings.gmres_tolerance > 0.0) {
     report_.settings = settings;
   }
   CgmresReport report_;
   TraceSchema columns_;
-  bool with_corrections_, multiple_shooting_;
+  bool with_corrections_, multiple_shooting_, gmres_tolerance_;
   Thrusts last_dummy_ = Thrusts::Zero();
-  double last_opt_error_ = 0.0, last_update_us_ = 0.0;
+  double last_opt_error_ = 0.0, last_update_us_ = 0.0, last_gmres_iterations_ = 0.0;
   double last_newton_steps_ = 0.0, last_corrected_opt_error_ = 0.0;
   double last_defect_norm_ = 0.0;  // multiple shooting: ||(F_X, F_Lambda)|| at the update's start
   std::array<double, 3> last_diagnostics_{0.0, 0.0, 0.0};  // T(t), max and min |q_i| (NaN: Euler model)
@@ -215,6 +217,10 @@ class CgmresController final : public CgmresControllerBase {
     }
     report_.update_us.push_back(last_update_us_);
     ++report_.updates;
+    if (r.status == solver::UpdateStatus::ok) {  // (a failed update may stop before GMRES)
+      report_.gmres.add(r.gmres, gmres_tolerance_);
+      last_gmres_iterations_ = r.gmres.iterations;
+    }
     last_opt_error_ = r.optimality_error;
     if (multiple_shooting_) {
       last_defect_norm_ = r.defect_norm;

@@ -19,6 +19,14 @@ void CorrectionStats::add(double t, const solver::CorrectionResult& c) {
   last_t = t;
 }
 
+void GmresStats::add(const solver::GmresResult& g, bool tolerance_set) {
+  if (updates == 0 || g.iterations < min_iterations) min_iterations = g.iterations;
+  max_iterations = std::max(max_iterations, g.iterations);
+  ++updates;
+  iterations += g.iterations;
+  if (tolerance_set && !g.reached_tolerance) ++not_reached;
+}
+
 namespace {
 
 ReportValue time_or_null(long count, double t) { return count > 0 ? ReportValue(t) : ReportValue(nullptr); }
@@ -65,6 +73,17 @@ Report report_figures(const CgmresReport& r) {
                 {"max_opt_error_t", "s", r.max_optimality_error_t},
                 {"method", "", name(name_of(solver::kMethodNames, settings.method))},
                 {"shooting", "", name(name_of(solver::kShootingNames, settings.shooting))}};
+  const GmresStats& g = r.gmres;
+  out.insert(out.end(), {{"gmres/kmax", "", static_cast<long>(settings.kmax)},
+                         {"gmres/iterations_mean", "",
+                          g.updates > 0 ? ReportValue(static_cast<double>(g.iterations) / g.updates)
+                                        : ReportValue(nullptr)},
+                         {"gmres/iterations_min", "", static_cast<long>(g.min_iterations)},
+                         {"gmres/iterations_max", "", static_cast<long>(g.max_iterations)}});
+  if (settings.gmres_tolerance > 0.0) {
+    out.push_back({"gmres/tolerance", "", settings.gmres_tolerance});
+    out.push_back({"gmres/not_reached", "", g.not_reached});
+  }
   if (settings.shooting == solver::Shooting::multiple) {
     out.push_back({"max_defect", "", r.max_defect_norm});
     out.push_back({"max_defect_t", "s", r.max_defect_norm_t});
@@ -89,6 +108,7 @@ TraceSchema cgmres_trace_columns(const solver::SolverSettings& settings, std::st
     c.push_back({"u" + std::to_string(i) + "_dummy", std::string(dummy_unit), ""});
   c.push_back({"opt_error", "", ""});  // ||F(U, x, t)||_2 of (13) after the update
   c.push_back({"update_us", "us", ""});
+  if (settings.gmres_tolerance > 0.0) c.push_back({"gmres_iterations", "", ""});  // of (15), <= kmax
   if (solver::corrections_enabled(settings)) {
     c.push_back({"newton_steps", "", ""});
     c.push_back({"corrected_opt_error", "", ""});

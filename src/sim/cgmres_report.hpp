@@ -26,6 +26,16 @@ struct CorrectionStats {
   void add(double t, const solver::CorrectionResult& c);
 };
 
+/// GMRES on (15) over a run: the iterations per update (kmax each without gmres_tolerance, apart
+/// from a breakdown) and, with the tolerance, the updates that stopped above it (at kmax).
+struct GmresStats {
+  long updates = 0;
+  long iterations = 0;  // over the run
+  int min_iterations = 0, max_iterations = 0;
+  long not_reached = 0;  // with gmres_tolerance: updates whose GMRES stopped above it
+  void add(const solver::GmresResult& g, bool tolerance_set);
+};
+
 /// Figures of a C/GMRES run, gathered by CgmresController.
 struct CgmresReport {
   solver::SolverSettings settings;   // the method's settings, as flown
@@ -40,6 +50,7 @@ struct CgmresReport {
   std::vector<double> update_us;  // one per update, steady clock, reserved up front
   double max_defect_norm = 0.0;   // multiple shooting: the largest defect norm at an update's start
   double max_defect_norm_t = 0.0;
+  GmresStats gmres;             // the continuation updates' solves of (15)
   CorrectionStats corrections;  // the safeguard's or the converged reference's
   long step_limited = 0;        // updates whose step was scaled down to step_limit
   long restarts = 0;            // updates that restarted from (17)
@@ -50,7 +61,8 @@ struct CgmresReport {
 Report report_figures(const CgmresReport& report);
 
 /// The trace columns of a C/GMRES controller with these settings: u1_dummy..u6_dummy (in
-/// `dummy_unit`: the bound policy's second stage input), opt_error, update_us; with corrections
+/// `dummy_unit`: the bound policy's second stage input), opt_error, update_us; with
+/// gmres_tolerance gmres_iterations; with corrections
 /// newton_steps and corrected_opt_error; with multiple shooting shooting_defect; with
 /// prediction_diagnostics horizon_T, pred_q_norm_max and pred_q_norm_min.
 TraceSchema cgmres_trace_columns(const solver::SolverSettings& settings, std::string_view dummy_unit);

@@ -10,13 +10,14 @@
 //   A v  =  [F(U1 + h v, x1, t1) - F(U1, x1, t1)] / h              (dF/dU v)
 // then U(t + dt) = U(t) + U_dot dt. Ohtsuka's standard form differences A v about F(U, x1, t1),
 // which costs one more evaluation of F; the Jacobian at U1 differs from the one at U by O(h), the
-// order of the differences themselves. That is kmax + 2 evaluations of F per update, each one
-// forward (12a) and one backward (12b, 12c) sweep. With the stage_block preconditioner, kmax
-// applications of M^-1 besides. With multiple shooting, F also holds the defects of (12a)-(12c)
-// at the unknowns X, Lambda; the products are the same differences of carried sweeps, and one more
-// sweep gives X_dot and Lambda_dot after GMRES (kmax + 2 sweeps and one stage-wise residual per
-// update). The AcceptancePolicy judges each update's start and scales its step. All buffers are
-// allocated in the constructor; update() does not allocate.
+// order of the differences themselves. That is k + 2 evaluations of F per update, k <= kmax the
+// GMRES iterations (kmax, or fewer with gmres_tolerance), each one forward (12a) and one backward
+// (12b, 12c) sweep. With the stage_block preconditioner, k applications of M^-1 besides. With
+// multiple shooting, F also holds the defects of (12a)-(12c) at the unknowns X, Lambda; the
+// products are the same differences of carried sweeps, and one more sweep gives X_dot and
+// Lambda_dot after GMRES (k + 2 sweeps and one stage-wise residual per update). The AcceptancePolicy judges
+// each update's start and scales its step. All buffers are allocated in the constructor; update() does not
+// allocate.
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -61,7 +62,7 @@ class ContinuationGmres {
         nlp_(settings.N, stage_dimension_, solver::corrections_enabled(settings)),
         parameters_(settings.N + 1),
         parameters_shifted_(settings.N + 1),
-        gmres_(dimension_, settings.kmax, preconditioned()),
+        gmres_(dimension_, settings.kmax, preconditioned(), settings.gmres_tolerance),
         preconditioner_(preconditioned() ? settings.N : 0, problem.working_count()) {
     if (solver::corrections_enabled(settings)) corrections_.emplace(dimension_, settings);
   }
@@ -103,7 +104,8 @@ class ContinuationGmres {
       result.status = UpdateStatus::model_singular;
       return result;
     }
-    // Solve (15) for U_dot by kmax GMRES iterations (and X_dot, Lambda_dot with multiple shooting).
+    // Solve (15) for U_dot by GMRES, kmax iterations or to gmres_tolerance (and X_dot, Lambda_dot
+    // with multiple shooting).
     if (solve_rates(prediction, result.gmres) != ModelStatus::ok) {
       result.status = UpdateStatus::model_singular;
       U_dot_.setZero();

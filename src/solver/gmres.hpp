@@ -1,7 +1,8 @@
 #pragma once
-// Matrix-free GMRES (Saad and Schultz, 1986) with a fixed number of iterations and no restart, as
-// C/GMRES uses it (Ohtsuka, 2004): modified Gram-Schmidt Arnoldi, Givens rotations. All storage is
-// allocated in the constructor; solve() does not allocate.
+// Matrix-free GMRES (Saad and Schultz, 1986) without restart, as C/GMRES uses it (Ohtsuka, 2004):
+// modified Gram-Schmidt Arnoldi, Givens rotations. kmax iterations (the paper's fixed count), or,
+// with a relative tolerance, until the residual has fallen to that fraction of the initial one,
+// kmax being the cap. All storage is allocated in the constructor; solve() does not allocate.
 #include <Eigen/Dense>
 #include <cmath>
 #include <cstddef>
@@ -10,18 +11,23 @@
 namespace hexmpc::solver {
 
 struct GmresResult {
-  int iterations = 0;                // Krylov vectors used (< kmax only on breakdown)
+  int iterations = 0;                // Krylov vectors used (< kmax on breakdown or at the tolerance)
   double initial_residual_norm = 0;  // ||b - A x0||
   double residual_norm = 0;          // ||b - A x|| as the Givens recurrence gives it
+  bool reached_tolerance = false;    // residual_norm <= tolerance ||b - A x0|| (a tolerance was set)
 };
 
 class MatrixFreeGmres {
  public:
   /// right_preconditioned: also keeps the kmax preconditioned basis vectors M^-1 v_k, which
-  /// solve_right_preconditioned() needs.
-  MatrixFreeGmres(int n, int kmax, bool right_preconditioned = false)
+  /// solve_right_preconditioned() needs. relative_tolerance in [0, 1): 0 iterates kmax times
+  /// (apart from a breakdown); else a solve stops after the iteration at which the residual
+  /// ||b - A x_k|| (the Givens recurrence's, no extra product) is at most relative_tolerance
+  /// ||b - A x0||.
+  MatrixFreeGmres(int n, int kmax, bool right_preconditioned = false, double relative_tolerance = 0.0)
       : n_(n),
         kmax_(kmax),
+        relative_tolerance_(relative_tolerance),
         V_(n, kmax + 1),
         Z_(right_preconditioned ? n : 0, right_preconditioned ? kmax : 0),
         H_(kmax + 1, kmax),
@@ -34,6 +40,7 @@ class MatrixFreeGmres {
 
   int dimension() const { return n_; }
   int kmax() const { return kmax_; }
+  double relative_tolerance() const { return relative_tolerance_; }
 
   /// The heap bytes its storage holds: the basis V (n x kmax+1), Z = M^-1 V (n x kmax, when
   /// right_preconditioned), the Hessenberg H (kmax+1 x kmax), the rotations cos, sin and the rotated
@@ -89,7 +96,8 @@ class MatrixFreeGmres {
     w_ = r0;
     const double beta = w_.norm();
     result.initial_residual_norm = result.residual_norm = beta;
-    if (!(beta > 0.0)) return result;  // exact, or non-finite (left for the caller to detect)
+    if (!(beta > 0.0)) return result;                  // exact, or non-finite (left for the caller to detect)
+    const double target = relative_tolerance_ * beta;  // 0: never reached before kmax
     V_.col(0) = w_ * (1.0 / beta);
     rhs_.setZero();
     rhs_[0] = beta;
@@ -114,7 +122,10 @@ class MatrixFreeGmres {
       H_(k + 1, k) = 0.0;
       rhs_[k + 1] = -sin_[k] * rhs_[k];
       rhs_[k] = cos_[k] * rhs_[k];
-      if (!(h > 1e-14 * r) || k + 1 == kmax_) {  // lucky breakdown or last iteration
+      // |rhs_{k+1}| = ||b - A x_{k+1}||: stop at a lucky breakdown, the tolerance or kmax.
+      const bool converged = target > 0.0 && std::abs(rhs_[k + 1]) <= target;
+      if (!(h > 1e-14 * r) || converged || k + 1 == kmax_) {
+        result.reached_tolerance = converged;
         ++k;
         break;
       }
@@ -140,6 +151,7 @@ class MatrixFreeGmres {
   }
 
   int n_, kmax_;
+  double relative_tolerance_;
   Eigen::MatrixXd V_, Z_, H_;  // Z_ = M^-1 V (right-preconditioned solves only)
   // The Givens rotations (cos_k, sin_k) that make H upper triangular, the right-hand side beta e_1
   // they rotate (|rhs_k| is the residual after k iterations), the least-squares solution y, the

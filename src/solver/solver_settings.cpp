@@ -36,6 +36,9 @@ void validate(const SolverSettings& s, int decision_dimension) {
   if (!std::isfinite(s.restart_threshold) || s.restart_threshold < 0.0) {
     throw ParameterError("/restart_threshold", "restart_threshold must be finite and >= 0 (0: off)");
   }
+  if (!std::isfinite(s.gmres_tolerance) || s.gmres_tolerance < 0.0 || s.gmres_tolerance >= 1.0) {
+    throw ParameterError("/gmres_tolerance", "gmres_tolerance must be 0 (off: kmax iterations) or in (0, 1)");
+  }
   if (s.solve_max_iterations < 1) {
     throw ParameterError("/solve_max_iterations", "solve_max_iterations must be at least 1");
   }

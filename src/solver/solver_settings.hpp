@@ -41,7 +41,8 @@ struct SolverSettings {
   double Tf = 1.0;                  // final horizon length T_f of (16) [s]
   double alpha = 0.5;               // alpha of (16) [1/s]
   double zeta = 1000.0;             // stabilisation of the continuation (14) [1/s]
-  int kmax = 5;                     // GMRES iterations per update (Table 5)
+  int kmax = 5;                     // GMRES iterations per update (Table 5); with gmres_tolerance, the cap
+  double gmres_tolerance = 0.0;     // GMRES stops once its residual is this fraction of r0's (0: kmax always)
   double dt = 0.001;                // sampling period: U(t + dt) = U(t) + U_dot dt [s]
   double fd_step = 1e-8;            // h of the forward-difference products (not given by the paper)
   double newton_tolerance = 1e-10;  // ||residual of (17)||_2 at which the start-up stops
@@ -63,7 +64,8 @@ struct SolverSettings {
 /// Throws hexmpc::ParameterError naming the field ("/N", "/kmax", ...), checked in this order:
 /// N >= 1; Tf, alpha, zeta, dt, fd_step, newton_tolerance, residual_limit positive and finite;
 /// newton_max_iterations >= 1; solve_tolerance and safeguard_threshold positive and finite;
-/// step_limit and restart_threshold finite and >= 0 (0: off); solve_max_iterations >= 1;
+/// step_limit and restart_threshold finite and >= 0 (0: off); gmres_tolerance 0 (off) or in (0, 1);
+/// solve_max_iterations >= 1;
 /// safeguard_corrections >= 0; 1 <= correction_kmax <= dim U; 1 <= kmax <= decision_dimension
 /// (= dim U).
 void validate(const SolverSettings& settings, int decision_dimension);

@@ -43,7 +43,7 @@ struct UpdateResult {
   double defect_norm = 0.0;
   NonFiniteSource non_finite = NonFiniteSource::none;
   int non_finite_stage = -1;  // grid index i where it was found, -1 when not stage-wise
-  GmresResult gmres;          // residual of (15) after kmax iterations
+  GmresResult gmres;          // iterations and residual of (15) (kmax, or fewer at gmres_tolerance)
   /// The residual safeguard (SolverSettings::safeguard_corrections): whether it fired at this
   /// update and what its corrections did; `correction.final_norm` is ||F|| the continuation
   /// step then started from.

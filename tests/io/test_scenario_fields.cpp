@@ -75,7 +75,7 @@ TEST(ScenarioFields, RangesAreEnforcedWithThePath) {
 }
 
 // The count is the compiler's: one entry per field, none null.
-static_assert(std::tuple_size_v<std::decay_t<decltype(io::fields::kSolver)>> == 20);
+static_assert(std::tuple_size_v<std::decay_t<decltype(io::fields::kSolver)>> == 21);
 
 TEST(ScenarioFields, NoEntryIsNull) {
   for (const auto& f : io::fields::kSolver) {

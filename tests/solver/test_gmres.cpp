@@ -75,5 +75,54 @@ TEST(Gmres, StopsAtAnExactInitialGuess) {
   EXPECT_LT((x - b / 3.0).norm(), 1e-15);
 }
 
+// The relative tolerance stops GMRES at the first iteration whose residual is at most tol ||r0||:
+// the same iterate as a fixed count of that many iterations, and one iteration fewer is above it.
+TEST(Gmres, RelativeToleranceStopsAtTheFirstIterateBelowIt) {
+  std::mt19937 rng(9);
+  const int n = 80, kmax = 40;
+  const Eigen::MatrixXd A = well_conditioned(n, rng);
+  const Eigen::VectorXd b = random_vector(n, rng);
+  const auto product = [&](const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Ref<Eigen::VectorXd> out) {
+    out = A * v;
+  };
+  for (double tolerance : {1e-1, 1e-3, 1e-6}) {
+    MatrixFreeGmres gmres(n, kmax, false, tolerance);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+    const GmresResult r = gmres.solve(product, b, x);
+    ASSERT_TRUE(r.reached_tolerance) << tolerance;
+    ASSERT_LT(r.iterations, kmax) << tolerance;
+    ASSERT_GE(r.iterations, 1) << tolerance;
+    EXPECT_LE((b - A * x).norm(), tolerance * b.norm() * (1.0 + 1e-9)) << tolerance;
+    EXPECT_NEAR(r.residual_norm, (b - A * x).norm(), 1e-10);
+    // One iteration fewer (a fixed count) stays above the tolerance; as many gives the same x.
+    MatrixFreeGmres fixed_fewer(n, r.iterations > 1 ? r.iterations - 1 : 1);
+    Eigen::VectorXd x_fewer = Eigen::VectorXd::Zero(n);
+    const GmresResult fewer = fixed_fewer.solve(product, b, x_fewer);
+    if (r.iterations > 1) EXPECT_GT(fewer.residual_norm, tolerance * b.norm()) << tolerance;
+    MatrixFreeGmres fixed_same(n, r.iterations);
+    Eigen::VectorXd x_same = Eigen::VectorXd::Zero(n);
+    fixed_same.solve(product, b, x_same);
+    EXPECT_EQ((x - x_same).norm(), 0.0) << tolerance;
+  }
+}
+
+// Tolerance 0 is the paper's fixed count: kmax iterations, never reported as reached.
+TEST(Gmres, ZeroToleranceRunsKmaxIterations) {
+  std::mt19937 rng(10);
+  const int n = 30;
+  const Eigen::MatrixXd A = well_conditioned(n, rng);
+  const Eigen::VectorXd b = random_vector(n, rng);
+  const auto product = [&](const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Ref<Eigen::VectorXd> out) {
+    out = A * v;
+  };
+  MatrixFreeGmres with_zero(n, 7, false, 0.0), without(n, 7);
+  Eigen::VectorXd x1 = Eigen::VectorXd::Zero(n), x2 = Eigen::VectorXd::Zero(n);
+  const GmresResult r1 = with_zero.solve(product, b, x1);
+  without.solve(product, b, x2);
+  EXPECT_EQ(r1.iterations, 7);
+  EXPECT_FALSE(r1.reached_tolerance);
+  EXPECT_EQ((x1 - x2).norm(), 0.0);
+}
+
 }  // namespace
 }  // namespace hexmpc::solver

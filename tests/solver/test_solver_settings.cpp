@@ -57,6 +57,14 @@ TEST(CgmresSettings, ValidationNamesTheField) {
   s = {};
   s.residual_limit = 0;
   EXPECT_EQ(rejected_field(s), "/residual_limit");
+  for (double tolerance : {-0.1, 1.0, 2.0, std::nan("")}) {
+    s = {};
+    s.gmres_tolerance = tolerance;
+    EXPECT_EQ(rejected_field(s), "/gmres_tolerance") << tolerance;
+  }
+  s = {};
+  s.gmres_tolerance = 0.01;
+  EXPECT_EQ(rejected_field(s), "") << "a tolerance in (0, 1) is valid";
   s = {};
   s.newton_max_iterations = 0;
   EXPECT_EQ(rejected_field(s), "/newton_max_iterations");
