@@ -33,9 +33,10 @@ void read(ObjectReader& r, const ControllerReadContext& context, ControllerSecti
     r.fail("correction_kmax", "expected correction_kmax <= dim U = " + std::to_string(dim) + ", got " +
                                   std::to_string(solver.correction_kmax));
   }
-  if (solver.gmres_tolerance >= 1.0) {
-    r.fail("gmres_tolerance",
-           "expected 0 (off) or a number in (0, 1), got " + describe(json(solver.gmres_tolerance)));
+  if (!(solver.gmres_tolerance >= 0.0 && solver.gmres_tolerance < 1.0)) {
+    const json* given = r.get("gmres_tolerance");
+    r.fail("gmres_tolerance", "expected 0 (off: kmax iterations) or a number in (0, 1), got " +
+                                  (given ? given->dump() : std::to_string(solver.gmres_tolerance)));
   }
   read_fields(r, cgmres.bound_settings, fields::kBoundSettings);
   read_fields(r, cgmres.model_settings, fields::kModelSettings);

@@ -61,7 +61,7 @@ inline const std::array kSolver{
     field<&SolverSettings::kmax>("kmax", Range::integer, 1, 1000000, "GMRES iterations per update (Table 5)")
         .accepts("integer 1..dim U"),
     field<&SolverSettings::gmres_tolerance>(
-        "gmres_tolerance", Range::non_negative, 0, 0,
+        "gmres_tolerance", Range::any, 0, 0,
         "0: GMRES runs kmax iterations per update (the paper's). In (0, 1): it stops after the "
         "iteration whose residual ||b - A U_dot|| of (15) (the Givens recurrence's, no extra product) is at "
         "most this fraction of the initial one ||b - A U_dot_0|| (U_dot_0: the previous update's U_dot), "
