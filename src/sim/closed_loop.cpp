@@ -44,6 +44,58 @@ std::string first_non_finite(const Thrusts& u) {
   return {};
 }
 
+namespace {
+
+/// What a trace row holds besides the controller's own columns.
+struct SampleRow {
+  double t;
+  const Controller::State& x;
+  const Thrusts& thrust;             // what the rotors produce at t
+  const Thrusts& command;            // the controller's command
+  const Controller::State* reading;  // the sensors' reading, when not ideal
+  const Disturbances* disturbances;  // when active
+};
+
+/// One row in the schema's order (sim/trace_schema.cpp): clock, plant, actuators, controller
+/// command, sensors, disturbances, then the controller's own columns.
+void write_row(TraceSink& trace, std::vector<double>& row, const SampleRow& sample,
+               const Controller& controller) {
+  RowCursor out(row.data(), row.size());
+  out.put(sample.t);                                  // clock
+  for (int i = 0; i < 13; ++i) out.put(sample.x[i]);  // plant: the state (1)
+  const Vec3 eta = model::quaternion_to_euler(sample.x.segment<4>(9));
+  for (int i = 0; i < 3; ++i) out.put(eta[i]);                       // (A.8)-(A.10)
+  for (int i = 0; i < kRotorCount; ++i) out.put(sample.thrust[i]);   // actuators
+  for (int i = 0; i < kRotorCount; ++i) out.put(sample.command[i]);  // controller
+  if (sample.reading) {
+    for (int i = 0; i < 13; ++i) out.put((*sample.reading)[i]);  // sensors
+  }
+  if (sample.disturbances) {
+    for (int i = 0; i < 3; ++i) out.put(sample.disturbances->force()[i]);  // disturbances
+    for (int i = 0; i < 3; ++i) out.put(sample.disturbances->torque()[i]);
+  }
+  controller.trace_values(out);
+  out.finish();
+  trace.row(row.data(), row.size());
+}
+
+/// Whether the command ends the run: the controller failed, or a thrust is not finite.
+bool command_failed(const ControlOutput& cmd, const Controller& controller, RunOutcome& outcome) {
+  if (cmd.status != ControllerStatus::ok) {
+    outcome.status = cmd.status == ControllerStatus::singular ? RunStatus::singular : RunStatus::diverged;
+    outcome.message = cmd.message;
+    return true;
+  }
+  if (const auto bad = first_non_finite(cmd.thrusts); !bad.empty()) {
+    outcome.status = RunStatus::diverged;
+    outcome.message = "controller " + controller.name() + " commanded a non-finite thrust (" + bad + ")";
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 RunRecord run_closed_loop(const model::Airframe& airframe, Actuators& actuators, Controller& controller,
                           const Controller::State& x0, const ClosedLoopSettings& s,
                           const FlightMetrics::Reference& reference, TraceSink* trace,
@@ -82,39 +134,15 @@ RunRecord run_closed_loop(const PlantSettings& p, Actuators& actuators, Controll
     if (disturbed) disturbances.next();
 
     if (trace) {
-      RowCursor out(row.data(), row.size());
-      out.put(t);                                  // clock
-      for (int i = 0; i < 13; ++i) out.put(x[i]);  // plant: the state (1)
-      const Vec3 eta = model::quaternion_to_euler(x.segment<4>(9));
-      for (int i = 0; i < 3; ++i) out.put(eta[i]);                    // (A.8)-(A.10)
-      for (int i = 0; i < kRotorCount; ++i) out.put(thrust[i]);       // actuators
-      for (int i = 0; i < kRotorCount; ++i) out.put(cmd.thrusts[i]);  // controller
-      if (log_reading) {
-        for (int i = 0; i < 13; ++i) out.put(reading[i]);  // sensors
-      }
-      if (disturbed) {
-        for (int i = 0; i < 3; ++i) out.put(disturbances.force()[i]);  // disturbances
-        for (int i = 0; i < 3; ++i) out.put(disturbances.torque()[i]);
-      }
-      controller.trace_values(out);
-      out.finish();
-      trace->row(row.data(), row.size());
+      write_row(
+          *trace, row,
+          {t, x, thrust, cmd.thrusts, log_reading ? &reading : nullptr, disturbed ? &disturbances : nullptr},
+          controller);
     }
 
     rec.outcome.t = t;
     rec.outcome.step = k;
-    if (cmd.status != ControllerStatus::ok) {
-      rec.outcome.status =
-          cmd.status == ControllerStatus::singular ? RunStatus::singular : RunStatus::diverged;
-      rec.outcome.message = cmd.message;
-      break;
-    }
-    if (const auto bad = first_non_finite(cmd.thrusts); !bad.empty()) {
-      rec.outcome.status = RunStatus::diverged;
-      rec.outcome.message =
-          "controller " + controller.name() + " commanded a non-finite thrust (" + bad + ")";
-      break;
-    }
+    if (command_failed(cmd, controller, rec.outcome)) break;
     if (k == samples) break;
     if (interrupt && interrupt->load()) {
       rec.outcome.status = RunStatus::interrupted;
