@@ -27,6 +27,7 @@ struct ControllerSection {
 
 /// Every method's table entry, in the order of ControllerType.
 inline constexpr std::array kControllerMethods{&open_loop_method, &cgmres_method};
-static_assert(kControllerMethods.size() == kControllerTypeNames.size(), "every /controller/type has a method");
+static_assert(kControllerMethods.size() == kControllerTypeNames.size(),
+              "every /controller/type has a method");
 
 }  // namespace hexmpc::io

@@ -27,7 +27,8 @@ void read(ObjectReader& r, const ControllerReadContext& context, ControllerSecti
   read_fields(r, solver, fields::kSolver);
   const long dim = 3L * solver.N * context.rotors.working_count();
   if (solver.kmax > dim)
-    r.fail("kmax", "expected kmax <= dim U = " + std::to_string(dim) + ", got " + std::to_string(solver.kmax));
+    r.fail("kmax",
+           "expected kmax <= dim U = " + std::to_string(dim) + ", got " + std::to_string(solver.kmax));
   if (solver.correction_kmax > dim) {
     r.fail("correction_kmax", "expected correction_kmax <= dim U = " + std::to_string(dim) + ", got " +
                                   std::to_string(solver.correction_kmax));

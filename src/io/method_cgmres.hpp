@@ -18,10 +18,12 @@ struct ControllerMethod;
 /// the attitude model and the bound formulation with its settings. Names: sim/registry.hpp.
 struct CgmresSection {
   sim::AttitudeModel model = sim::AttitudeModel::quaternion;
-  solver::SolverSettings solver;  // N, T_f, alpha, zeta, kmax, fd_step, Newton start-up, residual_limit, preconditioner; dt = /controller/dt
-  ocp::BoundFormulation bounds = ocp::BoundFormulation::dummy;  // "dummy" (the paper's (19)) | "fischer_burmeister"
-  ocp::BoundSettings bound_settings;                              // fb_smoothing
-  model::ModelSettings model_settings;                            // quaternion_stabilisation
+  solver::SolverSettings solver;  // N, T_f, alpha, zeta, kmax, fd_step, Newton start-up, residual_limit,
+                                  // preconditioner; dt = /controller/dt
+  ocp::BoundFormulation bounds =
+      ocp::BoundFormulation::dummy;     // "dummy" (the paper's (19)) | "fischer_burmeister"
+  ocp::BoundSettings bound_settings;    // fb_smoothing
+  model::ModelSettings model_settings;  // quaternion_stabilisation
 };
 
 /// Its entry of the method table.

@@ -26,8 +26,8 @@ std::vector<sim::WindowMetrics::Spec> failure_windows(const Scenario& s) {
   const auto& f = s.failure_response;
   const double end = s.simulation.duration, tf = s.failure.time;
   const Vec3 ref(s.cost.state_reference[0], s.cost.state_reference[1], s.cost.state_reference[2]);
-  sim::WindowMetrics::Spec lost{"after_failure", tf, std::min(tf + f.loss_window, end), ref, f.loss_altitude_drop,
-                                f.loss_tilt_deg};
+  sim::WindowMetrics::Spec lost{
+      "after_failure", tf, std::min(tf + f.loss_window, end), ref, f.loss_altitude_drop, f.loss_tilt_deg};
   const double h = s.controller_switch.enabled ? s.controller_switch.time : tf;
   sim::WindowMetrics::Spec hold{"hold", h, std::min(h + f.hold_window, end), ref};
   return {lost, hold};
@@ -70,11 +70,16 @@ json judge_recovery(const JudgePlan& plan, const sim::RunRecord& r, bool& recove
 
 RunVerdict verdict(const JudgePlan& plan, const sim::RunRecord& r, bool recovered) {
   switch (r.outcome.status) {
-    case sim::RunStatus::completed: break;
-    case sim::RunStatus::diverged: return RunVerdict::diverged;
-    case sim::RunStatus::singular: return RunVerdict::singular;
-    case sim::RunStatus::integrator_failed: return RunVerdict::integrator_failed;
-    case sim::RunStatus::interrupted: return RunVerdict::interrupted;
+    case sim::RunStatus::completed:
+      break;
+    case sim::RunStatus::diverged:
+      return RunVerdict::diverged;
+    case sim::RunStatus::singular:
+      return RunVerdict::singular;
+    case sim::RunStatus::integrator_failed:
+      return RunVerdict::integrator_failed;
+    case sim::RunStatus::interrupted:
+      return RunVerdict::interrupted;
   }
   if (!plan.judged) return RunVerdict::completed;
   return recovered ? RunVerdict::recovered : RunVerdict::not_recovered;

@@ -1,9 +1,8 @@
 #pragma once
 // The verdict on a finished run: did the vehicle recover, by the scenario's criteria (issue 4's
 // thresholds, Sec. 5's hold after an in-flight failure)?
-#include <vector>
-
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "io/scenario.hpp"
 #include "model/named_enum.hpp"
@@ -26,16 +25,17 @@ enum class RunVerdict {
   output_error,
   error,
 };
-inline constexpr NameTable<RunVerdict, 10> kRunVerdictNames{{{RunVerdict::completed, "completed"},
-                                                             {RunVerdict::recovered, "recovered"},
-                                                             {RunVerdict::not_recovered, "not_recovered"},
-                                                             {RunVerdict::diverged, "diverged"},
-                                                             {RunVerdict::singular, "singular"},
-                                                             {RunVerdict::integrator_failed, "integrator_failed"},
-                                                             {RunVerdict::interrupted, "interrupted"},
-                                                             {RunVerdict::input_error, "input_error"},
-                                                             {RunVerdict::output_error, "output_error"},
-                                                             {RunVerdict::error, "error"}}};
+inline constexpr NameTable<RunVerdict, 10> kRunVerdictNames{
+    {{RunVerdict::completed, "completed"},
+     {RunVerdict::recovered, "recovered"},
+     {RunVerdict::not_recovered, "not_recovered"},
+     {RunVerdict::diverged, "diverged"},
+     {RunVerdict::singular, "singular"},
+     {RunVerdict::integrator_failed, "integrator_failed"},
+     {RunVerdict::interrupted, "interrupted"},
+     {RunVerdict::input_error, "input_error"},
+     {RunVerdict::output_error, "output_error"},
+     {RunVerdict::error, "error"}}};
 inline std::string_view to_string(RunVerdict v) { return name_of(kRunVerdictNames, v); }
 
 /// Neither completed nor recovered.

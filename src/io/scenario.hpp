@@ -4,16 +4,15 @@
 // solver, Sec. 4.2 for the initial state.
 #include <array>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "io/controller_registry.hpp"
 #include "model/airframe.hpp"
-#include "model/rotors.hpp"
 #include "model/named_enum.hpp"
+#include "model/rotors.hpp"
 #include "ocp/bound_formulations.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/registry.hpp"
@@ -51,28 +50,28 @@ struct CostSection {
   std::array<double, 6> dummy_weights{};            // r'_i, Table 3
   std::array<double, 9> state_reference{};          // x_ref1..9
   std::array<double, 4> quaternion_reference{1, 0, 0, 0};
-  std::array<double, 6> input_reference{};          // u_ref, Table 1
+  std::array<double, 6> input_reference{};  // u_ref, Table 1
   YawRateReference yaw_rate;
 };
 
 struct RecoveryCriteria {
-  double window = 2.0;                // judged over the last `window` seconds
-  double max_horizontal_error = 0.3;  // [m]
-  double max_vertical_error = 0.3;    // [m]
-  double max_tilt_deg = 15.0;         // body z from vertical
-  double max_mean_drift = 0.1;        // [m/s]
+  double window = 2.0;                   // judged over the last `window` seconds
+  double max_horizontal_error = 0.3;     // [m]
+  double max_vertical_error = 0.3;       // [m]
+  double max_tilt_deg = 15.0;            // body z from vertical
+  double max_mean_drift = 0.1;           // [m/s]
   double thrust_bound_tolerance = 0.05;  // commanded thrusts within bounds to this after t_settle [N]
-  double t_settle = 1.0;              // [s]
+  double t_settle = 1.0;                 // [s]
 };
 
 /// How an in-flight failure is judged (issue 6, Sec. 5.2): after the failure, did the vehicle
 /// lose control (altitude drop or tilt over a limit within `loss_window`); after the controller
 /// switch (or the failure, without one), did it hold its position for `hold_window`.
 struct FailureResponseCriteria {
-  double loss_window = 3.0;           // [s]
-  double loss_altitude_drop = 2.0;    // [m]
+  double loss_window = 3.0;         // [s]
+  double loss_altitude_drop = 2.0;  // [m]
   double loss_tilt_deg = 60.0;
-  double hold_window = 10.0;          // [s]
+  double hold_window = 10.0;               // [s]
   double hold_max_vertical_error = 0.5;    // [m]
   double hold_max_horizontal_error = 1.0;  // [m]
 };
@@ -102,10 +101,10 @@ struct Scenario {
   FailureSection failure;
   InitialStateSection initial_state;
   ControllerSection controller;
-  CostSection cost;                        // the controller designed for the failure
+  CostSection cost;                         // the controller designed for the failure
   std::optional<CostSection> nominal_cost;  // a six-rotor controller flying first (Sec. 5)
   ControllerSwitch controller_switch;
-  sim::ClosedLoopSettings simulation;       // includes the sensors (Sec. 5.1)
+  sim::ClosedLoopSettings simulation;  // includes the sensors (Sec. 5.1)
   RecoveryCriteria recovery;
   FailureResponseCriteria failure_response;
   OutputSection output;
@@ -125,17 +124,19 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
 enum class ReadForm { file, resolved };
 
 /// Validates an already parsed document; relative paths inside it resolve against `base_dir`.
-Scenario parse_scenario(const nlohmann::json& doc, const std::string& file, const std::filesystem::path& base_dir,
-                        ReadForm form = ReadForm::file);
+Scenario parse_scenario(const nlohmann::json& doc, const std::string& file,
+                        const std::filesystem::path& base_dir, ReadForm form = ReadForm::file);
 
 /// Reads an airframe object (the /airframe section, or a whole airframe file when path is "").
-model::AirframeParameters parse_airframe(const nlohmann::json& object, const std::string& file, const std::string& path);
+model::AirframeParameters parse_airframe(const nlohmann::json& object, const std::string& file,
+                                         const std::string& path);
 
 /// Applies one "--set /json/pointer=VALUE" override; VALUE is JSON, or a plain string when it
 /// does not parse as JSON.
 void apply_override(nlohmann::json& doc, const std::string& assignment, const std::string& file);
 /// The same with the value given as JSON (the Python module's set={pointer: value}): NaN stays
 /// a number, which the reader then refuses.
-void apply_override(nlohmann::json& doc, const std::string& pointer, nlohmann::json value, const std::string& file);
+void apply_override(nlohmann::json& doc, const std::string& pointer, nlohmann::json value,
+                    const std::string& file);
 
 }  // namespace hexmpc::io

@@ -2,10 +2,9 @@
 // summary.json of one run: its verdict, where it ended, the flight metrics, the judge's checks,
 // the controller's report (through the Controller seam's phases and switch event), events of an
 // in-flight failure, timing, and the resolved scenario.
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "io/controller_factory.hpp"
 #include "io/recovery_judge.hpp"
