@@ -86,9 +86,12 @@ std::vector<std::string> split_csv_line(const std::string& line) {
   for (std::size_t i = 0; i < line.size(); ++i) {
     const char c = line[i];
     if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') cells.back() += '"', ++i;
-      else if (c == '"') quoted = false;
-      else cells.back() += c;
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"')
+        cells.back() += '"', ++i;
+      else if (c == '"')
+        quoted = false;
+      else
+        cells.back() += c;
     } else if (c == '"') {
       quoted = true;
     } else if (c == ',') {
@@ -123,7 +126,8 @@ std::vector<std::string> results_header(const std::vector<std::string>& paramete
   return h;
 }
 
-std::vector<std::string> metric_cells(const std::string& status, const std::string& message, const json& summary) {
+std::vector<std::string> metric_cells(const std::string& status, const std::string& message,
+                                      const json& summary) {
   std::vector<std::string> v{status, message};
   for (const auto& m : metrics()) v.push_back(pick(summary, m.pointer));
   return v;
@@ -140,9 +144,12 @@ std::string csv_line(const std::vector<std::string>& cells) {
     }
     line += '"';
     for (char ch : c) {
-      if (ch == '\n' || ch == '\r') line += ' ';  // one row, one line
-      else if (ch == '"') line += "\"\"";
-      else line += ch;
+      if (ch == '\n' || ch == '\r')
+        line += ' ';  // one row, one line
+      else if (ch == '"')
+        line += "\"\"";
+      else
+        line += ch;
     }
     line += '"';
   }
@@ -170,8 +177,9 @@ ResultsTable read_results(const std::filesystem::path& file) {
     if (t.header.empty()) {
       t.header = std::move(cells);
     } else if (cells.size() != t.header.size()) {
-      throw io::InputError(file.string(), "line " + std::to_string(line_no),
-                           "expected " + std::to_string(t.header.size()) + " cells, got " + std::to_string(cells.size()));
+      throw io::InputError(
+          file.string(), "line " + std::to_string(line_no),
+          "expected " + std::to_string(t.header.size()) + " cells, got " + std::to_string(cells.size()));
     } else {
       t.rows.push_back(std::move(cells));
     }
@@ -179,14 +187,16 @@ ResultsTable read_results(const std::filesystem::path& file) {
   return t;
 }
 
-ResultsWriter::ResultsWriter(const std::filesystem::path& file, const std::vector<std::string>& header) : file_(file) {
+ResultsWriter::ResultsWriter(const std::filesystem::path& file, const std::vector<std::string>& header)
+    : file_(file) {
   std::error_code ec;
   const bool exists = std::filesystem::exists(file, ec);
   if (exists) {
     existing_ = read_results(file);
     if (!existing_.header.empty() && existing_.header != header) {
-      throw io::InputError(file.string(), "line 1",
-                           "the columns differ from this sweep's (a different sweep file wrote here? use another --out)");
+      throw io::InputError(
+          file.string(), "line 1",
+          "the columns differ from this sweep's (a different sweep file wrote here? use another --out)");
     }
     if (existing_.torn_tail) std::filesystem::resize_file(file, existing_.complete_bytes, ec);
     if (ec) throw io::OutputError("cannot cut the torn last line of " + file.string() + ": " + ec.message());
@@ -208,7 +218,8 @@ void ResultsWriter::append(const std::vector<std::string>& cells) {
   std::lock_guard<std::mutex> lock(mutex_);
   const ssize_t n = ::write(fd_, line.data(), line.size());
   if (n != static_cast<ssize_t>(line.size())) {
-    throw io::OutputError("cannot append to " + file_.string() + ": " + (n < 0 ? std::strerror(errno) : "short write"));
+    throw io::OutputError("cannot append to " + file_.string() + ": " +
+                          (n < 0 ? std::strerror(errno) : "short write"));
   }
 }
 

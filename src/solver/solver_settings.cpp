@@ -46,8 +46,8 @@ void validate(const SolverSettings& s, int decision_dimension) {
     throw ParameterError("/safeguard_corrections", "safeguard_corrections must be at least 0");
   }
   if (s.correction_kmax < 1 || s.correction_kmax > decision_dimension) {
-    throw ParameterError("/correction_kmax",
-                         "correction_kmax must be between 1 and dim U = " + std::to_string(decision_dimension));
+    throw ParameterError("/correction_kmax", "correction_kmax must be between 1 and dim U = " +
+                                                 std::to_string(decision_dimension));
   }
   if (s.kmax < 1 || s.kmax > decision_dimension) {
     throw ParameterError("/kmax", "kmax must be between 1 and dim U = " + std::to_string(decision_dimension));

@@ -27,11 +27,11 @@ const char* to_string(NonFiniteSource source);
 
 /// Report of Newton-GMRES corrections of U at a fixed (x, t) (CgmresSolver::correct).
 struct CorrectionResult {
-  int steps = 0;                 // Newton steps accepted
-  int gmres_iterations = 0;      // over all steps
-  double initial_norm = 0.0;     // ||F||_2 before
-  double final_norm = 0.0;       // ||F||_2 after
-  bool converged = false;        // final_norm <= the tolerance asked for
+  int steps = 0;              // Newton steps accepted
+  int gmres_iterations = 0;   // over all steps
+  double initial_norm = 0.0;  // ||F||_2 before
+  double final_norm = 0.0;    // ||F||_2 after
+  bool converged = false;     // final_norm <= the tolerance asked for
 };
 
 /// Report of one update(t, x).
