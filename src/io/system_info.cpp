@@ -3,6 +3,8 @@
 #include <fstream>
 #include <thread>
 
+#include "solver/cpu_dispatch.hpp"
+
 namespace hexmpc::io {
 
 std::string cpu_model() {
@@ -27,6 +29,7 @@ nlohmann::json software_and_machine() {
 #else
           {"assertions", true},
 #endif
+          {"kernels", solver::kernel_target()},  // the clone of the hot kernels that runs (issue 26)
           {"cpu_model", cpu_model()},
           {"hardware_threads", std::thread::hardware_concurrency()}};
 }

@@ -8,6 +8,8 @@
 #include <cstddef>
 #include <type_traits>
 
+#include "solver/cpu_dispatch.hpp"
+
 namespace hexmpc::solver {
 
 struct GmresResult {
@@ -89,7 +91,7 @@ class MatrixFreeGmres {
   struct NoPreconditioner {};
 
   template <class Product, class InversePreconditioner>
-  GmresResult iterate(const Product& product, const InversePreconditioner& apply_inverse,
+  HEXMPC_KERNEL GmresResult iterate(const Product& product, const InversePreconditioner& apply_inverse,
                       const Eigen::VectorXd& r0, Eigen::VectorXd& x) {
     constexpr bool preconditioned = !std::is_same_v<InversePreconditioner, NoPreconditioner>;
     GmresResult result;

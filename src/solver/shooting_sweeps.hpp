@@ -25,6 +25,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "solver/cpu_dispatch.hpp"
 #include "model/errors.hpp"
 
 namespace hexmpc::solver {
@@ -180,7 +181,7 @@ class ShootingSweeps {
  private:
   // (12a) from x, each step less carry F_X,i. The thrusts of every stage on six rotors first:
   // the sweeps then read them well after they were written.
-  EIGEN_DONT_INLINE bool forward_sweep(const Problem& problem, double dtau, const State& x,
+  HEXMPC_KERNEL bool forward_sweep(const Problem& problem, double dtau, const State& x,
                                        const Eigen::VectorXd& U, const std::vector<Parameter>& p,
                                        double carry) {
     for (int i = 0; i < N_; ++i) problem.stage_thrusts(U.segment(i * m_, m_), terms_[i]);
@@ -195,7 +196,7 @@ class ShootingSweeps {
 
   // (12c), then (12b), (12d), (12e) backwards, each step less carry F_Lambda,i; lambda_0 is not
   // needed but costs nothing.
-  EIGEN_DONT_INLINE bool backward_sweep(const Problem& problem, double dtau, const Eigen::VectorXd& U,
+  HEXMPC_KERNEL bool backward_sweep(const Problem& problem, double dtau, const Eigen::VectorXd& U,
                                         const std::vector<Parameter>& p, double carry,
                                         Eigen::Ref<Eigen::VectorXd> F) {
     bool ok = true;

@@ -8,6 +8,7 @@
 #include <cstddef>
 
 #include "model/types.hpp"
+#include "solver/cpu_dispatch.hpp"
 
 namespace hexmpc::solver {
 
@@ -31,7 +32,7 @@ class StageBlockPreconditioner {
 
   /// Forms M^-1 at the decision U: every rotor block inverted in closed form.
   template <class Problem>
-  void factor(const Problem& problem, const Eigen::VectorXd& U) {
+  HEXMPC_KERNEL void factor(const Problem& problem, const Eigen::VectorXd& U) {
     for (int i = 0; i < N_; ++i) {
       const auto stage = U.segment(i * m_, m_);
       for (int j = 0; j < nw_; ++j) {
