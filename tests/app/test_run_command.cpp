@@ -4,6 +4,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "solver/cpu_dispatch.hpp"
 #include "support/cli.hpp"
 
 namespace hexmpc::test {
@@ -47,6 +48,8 @@ TEST(RunCommand, HoverConfigWritesTraceAndSummary) {
   EXPECT_EQ(summary["scenario"]["simulation"]["integrator"]["rtol"], 1e-10);
   EXPECT_TRUE(summary["software"].contains("cpu_model"));
   EXPECT_TRUE(summary["software"].contains("hexmpc_version"));
+  // The clone of the hot kernels that ran (solver/cpu_dispatch.hpp), as solver::kernel_target() says.
+  EXPECT_EQ(summary["software"]["kernels"], solver::kernel_target());
   EXPECT_EQ(summary["trace"]["rows"], 1001);
   // No temporary files are left behind.
   for (const auto& e : std::filesystem::directory_iterator(dir)) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
