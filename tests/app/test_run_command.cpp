@@ -27,7 +27,9 @@ TEST(RunCommand, HoverConfigWritesTraceAndSummary) {
   std::ifstream trace(dir / "trace.csv");
   std::string header;
   std::getline(trace, header);
-  EXPECT_EQ(header.rfind("t,x,y,z,vx,vy,vz,wx,wy,wz,q0,q1,q2,q3,roll,pitch,yaw,u1,u2,u3,u4,u5,u6,u1_cmd", 0), 0u) << header;
+  EXPECT_EQ(header.rfind("t,x,y,z,vx,vy,vz,wx,wy,wz,q0,q1,q2,q3,roll,pitch,yaw,u1,u2,u3,u4,u5,u6,u1_cmd", 0),
+            0u)
+      << header;
   std::string line, last;
   long rows = 0;
   while (std::getline(trace, line)) {
@@ -52,7 +54,8 @@ TEST(RunCommand, HoverConfigWritesTraceAndSummary) {
   EXPECT_EQ(summary["software"]["kernels"], solver::kernel_target());
   EXPECT_EQ(summary["trace"]["rows"], 1001);
   // No temporary files are left behind.
-  for (const auto& e : std::filesystem::directory_iterator(dir)) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
 }
 
 TEST(RunCommand, NumbersRoundTripExactly) {
@@ -92,7 +95,9 @@ TEST(RunCommand, SaturationIsReported) {
   std::getline(trace, header);
   std::getline(trace, row);
   const auto h = split(header), c = split(row);
-  auto col = [&](const std::string& name) { return std::stod(c[std::find(h.begin(), h.end(), name) - h.begin()]); };
+  auto col = [&](const std::string& name) {
+    return std::stod(c[std::find(h.begin(), h.end(), name) - h.begin()]);
+  };
   EXPECT_EQ(col("u1"), 6.0);
   EXPECT_EQ(col("u1_cmd"), 7.5);
   EXPECT_EQ(col("u3"), 0.1046);
@@ -101,8 +106,9 @@ TEST(RunCommand, SaturationIsReported) {
 
 TEST(RunCommand, ReplaysAThrustSchedule) {
   const auto dir = scratch_dir();
-  write_file(dir / "u.csv", "t,u1,u2,u3,u4,u5,u6\n0,2.62908,2.62908,2.62908,2.62908,2.62908,2.62908\n"
-                            "0.05,3,3,3,3,3,3\n");
+  write_file(dir / "u.csv",
+             "t,u1,u2,u3,u4,u5,u6\n0,2.62908,2.62908,2.62908,2.62908,2.62908,2.62908\n"
+             "0.05,3,3,3,3,3,3\n");
   write_file(dir / "s.json", R"({"controller": {"schedule": "u.csv"}, "simulation": {"duration": 0.1},
     "initial_state": {"velocity": [0,0,0], "angular_velocity": [0,0,0], "quaternion": [1,0,0,0]}})");
   ASSERT_EQ(run_cli({"run", (dir / "s.json").string(), "--out", (dir / "o").string(), "-q"}).code, 0);
@@ -114,8 +120,8 @@ TEST(RunCommand, ReplaysAThrustSchedule) {
 
 TEST(RunCommand, SetOverridesAValue) {
   const auto dir = scratch_dir();
-  const CliResult r = run_cli({"run", source_path("configs/hover.json").string(), "--out", dir.string(), "--set",
-                               "/simulation/duration=0.5", "--set", "/output/trace=false"});
+  const CliResult r = run_cli({"run", source_path("configs/hover.json").string(), "--out", dir.string(),
+                               "--set", "/simulation/duration=0.5", "--set", "/output/trace=false"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto s = nlohmann::json::parse(read_file(dir / "summary.json"));
   EXPECT_EQ(s["final"]["t"], 0.5);
@@ -125,7 +131,8 @@ TEST(RunCommand, SetOverridesAValue) {
 TEST(RunCommand, UnwritableOutputIsAnIoError) {
   const auto dir = scratch_dir();
   write_file(dir / "file", "x");
-  const CliResult r = run_cli({"run", source_path("configs/hover.json").string(), "--out", (dir / "file" / "sub").string()});
+  const CliResult r =
+      run_cli({"run", source_path("configs/hover.json").string(), "--out", (dir / "file" / "sub").string()});
   EXPECT_EQ(r.code, 5) << r.err;
   EXPECT_NE(r.err.find("cannot create directory"), std::string::npos) << r.err;
 }

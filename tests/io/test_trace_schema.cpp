@@ -29,7 +29,8 @@ std::vector<std::string> split(const std::string& line) {
 }
 
 // Every optional column at once: the sensors' reading, a disturbance, multiple shooting, the
-// residual safeguard's two, the prediction diagnostics and the switch's (Sec. 5 FTO).
+// residual safeguard's two, GMRES's iterations, the prediction diagnostics and the switch's
+// (Sec. 5 FTO).
 const std::vector<std::string> kEveryColumn = {
     "/simulation/duration=0.3",
     "/simulation/recovery/window=0.1",
@@ -38,6 +39,7 @@ const std::vector<std::string> kEveryColumn = {
     "/plant/disturbance={\"force\": [0.1, 0, 0], \"torque_noise_std\": 0.001}",
     "/controller/shooting=multiple",
     "/controller/safeguard_corrections=2",
+    "/controller/gmres_tolerance=0.1",
     "/controller/prediction_diagnostics=true"};
 
 TEST(TraceSchema, TheEstimateCountsEveryColumnTheRunWritesAndBoundsItsBytes) {
@@ -57,8 +59,8 @@ TEST(TraceSchema, TheEstimateCountsEveryColumnTheRunWritesAndBoundsItsBytes) {
   const auto planned =
       sim::column_names(io::trace_schema(io::plan_controllers(s, {}), s.simulation, s.plant));
   EXPECT_EQ(planned, header);
-  for (const char* c : {"x_meas", "dist_tz", "newton_steps", "corrected_opt_error", "shooting_defect",
-                        "horizon_T", "pred_q_norm_min", "controller"}) {
+  for (const char* c : {"x_meas", "dist_tz", "newton_steps", "corrected_opt_error", "gmres_iterations",
+                        "shooting_defect", "horizon_T", "pred_q_norm_min", "controller"}) {
     EXPECT_NE(std::find(header.begin(), header.end(), c), header.end()) << c;
   }
   // The size: 21 bytes per value errs high (kTraceBytesPerValue); within 1.5x of the real trace.
@@ -108,6 +110,7 @@ std::string render_trace_columns_doc() {
   every.safeguard_corrections = 1;
   every.shooting = solver::Shooting::multiple;
   every.prediction_diagnostics = true;
+  every.gmres_tolerance = 0.1;
   sim::SensorSettings sensors;
   sensors.ideal = false;
   struct Producer {
@@ -122,7 +125,8 @@ std::string render_trace_columns_doc() {
       {"with `/plant/disturbance`", sim::disturbance_columns(true)},
       {"C/GMRES (`fischer_burmeister` bounds: `u*_dummy` hold nu_lo, in 1/N); with corrections "
        "(`safeguard_corrections` > 0 or `method` converged) `newton_steps`, `corrected_opt_error`; with "
-       "`shooting` multiple `shooting_defect`; with `prediction_diagnostics` the last three",
+       "`gmres_tolerance` > 0 `gmres_iterations`; with `shooting` multiple `shooting_defect`; with "
+       "`prediction_diagnostics` the last three",
        sim::cgmres_trace_columns(every, "N")},
       {"with a controller switch (Sec. 5)", {sim::SwitchingController::switch_column()}}};
   std::ostringstream md;
