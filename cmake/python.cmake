@@ -86,9 +86,14 @@ if(HEXMPC_BUILD_TESTS)
       list(GET parts 1 needs)
       hexmpc_python_has(has_needs ${needs})
       if(has_needs)
+        # Each run starts from an empty directory: a sweep resumes what it finds there, and the
+        # results of an older build (other columns) would be refused.
+        add_test(NAME python_example_${name}_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${CMAKE_BINARY_DIR}/examples/${name})
+        set_tests_properties(python_example_${name}_clean PROPERTIES LABELS unit FIXTURES_SETUP example_${name}_out)
         add_test(NAME python_example_${name}
           COMMAND ${Python_EXECUTABLE} ${CMAKE_SOURCE_DIR}/examples/python/${name}.py --out ${CMAKE_BINARY_DIR}/examples/${name})
-        set_tests_properties(python_example_${name} PROPERTIES LABELS unit TIMEOUT 600 ENVIRONMENT "${HEXMPC_PYTEST_ENV}")
+        set_tests_properties(python_example_${name} PROPERTIES LABELS unit TIMEOUT 600 ENVIRONMENT "${HEXMPC_PYTEST_ENV}"
+          FIXTURES_REQUIRED example_${name}_out)
       else()
         hexmpc_skipped_test(python_example_${name} "no ${needs} for ${Python_EXECUTABLE}")
       endif()
