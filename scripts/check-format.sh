@@ -2,7 +2,9 @@
 # CI: the C++ files a change touches are clang-format-14 clean (.clang-format), and commit subjects
 # are under 100 characters. "A change" is every commit since the one named in .ci/format-since, when
 # formatting began to be enforced: a file any of them touched must be formatted whole, so the checked
-# set grows as files are edited, and untouched files are not reformatted for the sake of it.
+# set grows as files are edited, and untouched files are not reformatted for the sake of it. In a
+# work tree, uncommitted and untracked C++ files count as touched too (so --fix before `git add`
+# formats a new file).
 #
 #   bash scripts/check-format.sh          # check (exit 1 on the first unformatted file or long subject)
 #   bash scripts/check-format.sh --fix    # format the touched files in place
@@ -20,7 +22,10 @@ fi
 
 if git cat-file -e "${since}^{commit}" 2>/dev/null; then
   log_range=("${since}..HEAD")
-  files="$(git diff --name-only --diff-filter=ACMR "$since" HEAD -- '*.cpp' '*.hpp' | sort -u)"
+  # Committed since then, changed in the work tree, and new files not yet added (a clean clone,
+  # as in CI, has only the first).
+  files="$( (git diff --name-only --diff-filter=ACMR "$since" -- '*.cpp' '*.hpp'
+    git ls-files --others --exclude-standard -- '*.cpp' '*.hpp') | sort -u)"
 else
   # A shallow clone without that commit: check what the last commit touched.
   echo "check-format: commit $since not in this clone; checking the files of HEAD only" >&2
