@@ -98,7 +98,9 @@ TEST(Gmres, RelativeToleranceStopsAtTheFirstIterateBelowIt) {
     MatrixFreeGmres fixed_fewer(n, r.iterations > 1 ? r.iterations - 1 : 1);
     Eigen::VectorXd x_fewer = Eigen::VectorXd::Zero(n);
     const GmresResult fewer = fixed_fewer.solve(product, b, x_fewer);
-    if (r.iterations > 1) EXPECT_GT(fewer.residual_norm, tolerance * b.norm()) << tolerance;
+    if (r.iterations > 1) {
+      EXPECT_GT(fewer.residual_norm, tolerance * b.norm()) << tolerance;
+    }
     MatrixFreeGmres fixed_same(n, r.iterations);
     Eigen::VectorXd x_same = Eigen::VectorXd::Zero(n);
     fixed_same.solve(product, b, x_same);
