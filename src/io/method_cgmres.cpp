@@ -15,8 +15,6 @@ namespace hexmpc::io {
 
 namespace {
 
-constexpr double kDoubleBytes = 8.0;
-
 // --- the scenario -------------------------------------------------------------------------------
 
 // Defaults: Table 5 (solver/solver_settings.hpp). dim U bounds the Krylov dimensions.
@@ -111,8 +109,8 @@ double memory_bytes(const ControllerSpec& spec) {
                                                            layout.working_count());
     });
   });
-  const double update_times =
-      kDoubleBytes * static_cast<double>(std::max(0L, spec.updates));  // reserved up front
+  const double update_times = static_cast<double>(
+      sizeof(double) * static_cast<std::size_t>(std::max(0L, spec.updates)));  // reserved up front
   return static_cast<double>(solver_bytes) + update_times;
 }
 

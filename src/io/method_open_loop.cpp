@@ -11,8 +11,6 @@ namespace hexmpc::io {
 
 namespace {
 
-constexpr double kDoubleBytes = 8.0;
-
 // --- the scenario -------------------------------------------------------------------------------
 
 void read(ObjectReader& r, const ControllerReadContext& context, ControllerSection& section) {
@@ -69,7 +67,7 @@ sim::TraceSchema trace_columns(const ControllerSpec&) { return {}; }
 
 double memory_bytes(const ControllerSpec& spec) {
   const auto& schedule = spec.settings.open_loop.schedule;
-  return kDoubleBytes * static_cast<double>(schedule.t.size() * (1 + kRotorCount));  // its copy of the rows
+  return static_cast<double>(sizeof(double) * schedule.t.size() * (1 + kRotorCount));  // its copy of the rows
 }
 
 std::string size_figures(const ControllerSpec& spec) {

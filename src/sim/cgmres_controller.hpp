@@ -218,7 +218,7 @@ class CgmresController final : public CgmresControllerBase {
     report_.update_us.push_back(last_update_us_);
     ++report_.updates;
     if (r.status == solver::UpdateStatus::ok) {  // (a failed update may stop before GMRES)
-      report_.gmres.add(r.gmres, gmres_tolerance_);
+      report_.gmres.add(r.gmres);
       last_gmres_iterations_ = r.gmres.iterations;
     }
     last_opt_error_ = r.optimality_error;

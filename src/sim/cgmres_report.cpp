@@ -19,12 +19,12 @@ void CorrectionStats::add(double t, const solver::CorrectionResult& c) {
   last_t = t;
 }
 
-void GmresStats::add(const solver::GmresResult& g, bool tolerance_set) {
+void GmresStats::add(const solver::GmresResult& g) {
   if (updates == 0 || g.iterations < min_iterations) min_iterations = g.iterations;
   max_iterations = std::max(max_iterations, g.iterations);
   ++updates;
   iterations += g.iterations;
-  if (tolerance_set && !g.reached_tolerance) ++not_reached;
+  if (!g.reached_tolerance) ++not_reached;  // (reported only with a tolerance)
 }
 
 namespace {

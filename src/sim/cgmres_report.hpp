@@ -32,8 +32,8 @@ struct GmresStats {
   long updates = 0;
   long iterations = 0;  // over the run
   int min_iterations = 0, max_iterations = 0;
-  long not_reached = 0;  // with gmres_tolerance: updates whose GMRES stopped above it
-  void add(const solver::GmresResult& g, bool tolerance_set);
+  long not_reached = 0;  // updates whose GMRES stopped above gmres_tolerance (all, without one)
+  void add(const solver::GmresResult& g);
 };
 
 /// Figures of a C/GMRES run, gathered by CgmresController.

@@ -42,7 +42,6 @@ class MatrixFreeGmres {
 
   int dimension() const { return n_; }
   int kmax() const { return kmax_; }
-  double relative_tolerance() const { return relative_tolerance_; }
 
   /// The heap bytes its storage holds: the basis V (n x kmax+1), Z = M^-1 V (n x kmax, when
   /// right_preconditioned), the Hessenberg H (kmax+1 x kmax), the rotations cos, sin and the rotated
@@ -92,7 +91,7 @@ class MatrixFreeGmres {
 
   template <class Product, class InversePreconditioner>
   HEXMPC_KERNEL GmresResult iterate(const Product& product, const InversePreconditioner& apply_inverse,
-                      const Eigen::VectorXd& r0, Eigen::VectorXd& x) {
+                                    const Eigen::VectorXd& r0, Eigen::VectorXd& x) {
     constexpr bool preconditioned = !std::is_same_v<InversePreconditioner, NoPreconditioner>;
     GmresResult result;
     w_ = r0;

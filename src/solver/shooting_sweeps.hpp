@@ -25,8 +25,8 @@
 #include <cstddef>
 #include <vector>
 
-#include "solver/cpu_dispatch.hpp"
 #include "model/errors.hpp"
+#include "solver/cpu_dispatch.hpp"
 
 namespace hexmpc::solver {
 
@@ -182,8 +182,7 @@ class ShootingSweeps {
   // (12a) from x, each step less carry F_X,i. The thrusts of every stage on six rotors first:
   // the sweeps then read them well after they were written.
   HEXMPC_KERNEL bool forward_sweep(const Problem& problem, double dtau, const State& x,
-                                       const Eigen::VectorXd& U, const std::vector<Parameter>& p,
-                                       double carry) {
+                                   const Eigen::VectorXd& U, const std::vector<Parameter>& p, double carry) {
     for (int i = 0; i < N_; ++i) problem.stage_thrusts(U.segment(i * m_, m_), terms_[i]);
     bool ok = true;
     xs_[0] = x;
@@ -197,8 +196,8 @@ class ShootingSweeps {
   // (12c), then (12b), (12d), (12e) backwards, each step less carry F_Lambda,i; lambda_0 is not
   // needed but costs nothing.
   HEXMPC_KERNEL bool backward_sweep(const Problem& problem, double dtau, const Eigen::VectorXd& U,
-                                        const std::vector<Parameter>& p, double carry,
-                                        Eigen::Ref<Eigen::VectorXd> F) {
+                                    const std::vector<Parameter>& p, double carry,
+                                    Eigen::Ref<Eigen::VectorXd> F) {
     bool ok = true;
     problem.terminal_cost_x(xs_[N_], p[N_], lambdas_[N_]);
     if (carry != 0.0) lambdas_[N_] -= carry * defect_Lambda_[N_];
