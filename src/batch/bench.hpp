@@ -2,12 +2,12 @@
 // hexmpc bench below the CLI: time every C/GMRES update in closed loop for each scenario and
 // attitude model, the models interleaved (and their order alternated per repeat) so that machine
 // drift hits both, and report medians, tails and the quaternion/Euler ratio measured in one run.
+#include <cmath>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "io/recovery_judge.hpp"
 #include "sim/registry.hpp"
@@ -30,10 +30,11 @@ std::vector<BenchCase> default_bench_cases();
 
 struct BenchSettings {
   std::vector<sim::AttitudeModel> models;
-  int repeat = 3;          // runs per scenario and model
-  double duration = 20.0;  // simulated seconds per run
-  int warmup = 200;        // updates discarded at the start of each run
+  int repeat = 3;                 // runs per scenario and model
+  double duration = 20.0;         // simulated seconds per run
+  int warmup = 200;               // updates discarded at the start of each run
   std::vector<std::string> sets;  // --set overrides for every scenario
+  int pinned_cpu = -1;            // the CPU the process was pinned to (--pin), -1: not pinned
 };
 
 /// The times of one (scenario, model).
@@ -41,6 +42,11 @@ struct BenchCell {
   std::string scenario;
   sim::AttitudeModel model = sim::AttitudeModel::quaternion;
   std::vector<double> us;  // timed updates, sorted [us]
+  // The work of the timed updates (evaluations of F (13)), for what the tail is made of; empty
+  // when a run did not count it.
+  std::vector<double> us_per_evaluation;  // each timed update's time / its evaluations [us]
+  double max_evaluations = std::nan("");  // the evaluations of the slowest counted update ...
+  double max_counted_us = -1.0;           // ... and its time [us] (-1: none counted)
   std::vector<io::RunVerdict> statuses;
   double dt = 0.0;
   long updates_run = 0;
@@ -48,6 +54,11 @@ struct BenchCell {
   double median() const;
   double mean() const;
   double quantile(double p) const;
+  /// The median time per evaluation of F over the timed updates (NaN when not counted).
+  double median_us_per_evaluation() const;
+  /// The part of the slowest update's time its evaluations at that median do not explain: the
+  /// machine's (preemption, interrupts, caches), not the method's work (NaN when not counted).
+  double max_unexplained_us() const;
   std::string statuses_text() const;  // "recovered|recovered|..."
 };
 

@@ -76,6 +76,8 @@ const std::vector<Metric>& metrics() {
       {"update_us_median", "/timing/update_us/median"},
       {"update_us_p99", "/timing/update_us/p99"},
       {"update_us_max", "/timing/update_us/max"},
+      {"update_us_p999", "/timing/update_us/p999"},
+      {"largest_update_path", "/timing/controller/largest_update/path"},  // the slowest update's path
   };
   return m;
 }
@@ -115,7 +117,8 @@ const std::vector<std::string>& metric_columns() {
 }
 
 const std::set<std::string>& timing_columns() {
-  static const std::set<std::string> c{"wall_s", "update_us_median", "update_us_p99", "update_us_max"};
+  static const std::set<std::string> c{"wall_s",        "update_us_median", "update_us_p99",
+                                       "update_us_max", "update_us_p999",   "largest_update_path"};
   return c;
 }
 

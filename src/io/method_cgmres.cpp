@@ -94,7 +94,8 @@ sim::TraceSchema trace_columns(const ControllerSpec& spec) {
 
 // The owners size the memory: the controller object, the solver's buffers
 // (solver::CgmresSolver::required_bytes, which tests/solver/test_solver_memory.cpp checks against
-// the bytes its construction really allocates) and the controller's per-update record of times.
+// the bytes its construction really allocates) and the controller's per-update record (time,
+// path, evaluations).
 double memory_bytes(const ControllerSpec& spec) {
   const CgmresSection& cgmres = spec.settings.cgmres;
   const ocp::DecisionLayout layout(spec.rotors);
@@ -109,9 +110,10 @@ double memory_bytes(const ControllerSpec& spec) {
                                                            layout.working_count());
     });
   });
-  const double update_times = static_cast<double>(
-      sizeof(double) * static_cast<std::size_t>(std::max(0L, spec.updates)));  // reserved up front
-  return static_cast<double>(solver_bytes) + update_times;
+  // The report's per-update figures (time, path, evaluations), reserved up front.
+  const double per_update =
+      static_cast<double>(sim::kReportBytesPerUpdate * static_cast<std::size_t>(std::max(0L, spec.updates)));
+  return static_cast<double>(solver_bytes) + per_update;
 }
 
 std::string size_figures(const ControllerSpec& spec) {

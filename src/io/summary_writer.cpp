@@ -61,6 +61,24 @@ json controller_json(const sim::Controller& controller, const ResolvedYawRate& y
   return j;
 }
 
+/// The controller's figures read off the clock (ControllerPhase::timing), as controller_json()
+/// lays out its other figures: those of the phase that flew last, and per phase with a switch.
+json controller_timing_json(const sim::Controller& controller) {
+  const auto phases = controller.phases();
+  if (phases.size() == 1) return figures_json(phases[0].timing);
+  json all = json::array(), flying;
+  for (const auto& p : phases) {
+    json phase = figures_json(p.timing);
+    phase["name"] = p.name;
+    if (p.from) flying = phase;
+    all.push_back(phase);
+  }
+  json j = flying.is_null() ? json::object() : flying;
+  j.erase("name");
+  j["phases"] = all;
+  return j;
+}
+
 json events_json(const RunFacts& f) {
   const OutputPlan& s = f.plan.output;
   const double dt = f.plan.judge.dt;
@@ -137,9 +155,13 @@ json timing_statistics(std::vector<double> us) {
   auto q = [&](double p) { return quantile_of_sorted(us, p); };
   double sum = 0.0;
   for (double v : us) sum += v;
-  return {{"count", us.size()}, {"mean", sum / static_cast<double>(us.size())},
-          {"median", q(0.5)},   {"p99", q(0.99)},
-          {"max", us.back()},   {"clock", "steady_clock, update() only"}};
+  return {{"count", us.size()},
+          {"mean", sum / static_cast<double>(us.size())},
+          {"median", q(0.5)},
+          {"p99", q(0.99)},
+          {"p999", q(0.999)},
+          {"max", us.back()},
+          {"clock", "steady_clock, update() only"}};
 }
 
 std::vector<double> update_times(const sim::Controller& controller) {
@@ -148,6 +170,16 @@ std::vector<double> update_times(const sim::Controller& controller) {
     if (p.update_us) us.insert(us.end(), p.update_us->begin(), p.update_us->end());
   }
   return us;
+}
+
+std::vector<std::int32_t> update_work(const sim::Controller& controller) {
+  std::vector<std::int32_t> work;
+  for (const auto& p : controller.phases()) {
+    if (!p.update_us) continue;
+    if (!p.update_work || p.update_work->size() != p.update_us->size()) return {};
+    work.insert(work.end(), p.update_work->begin(), p.update_work->end());
+  }
+  return work;
 }
 
 json run_summary(const RunFacts& f) {
@@ -193,6 +225,7 @@ json run_summary(const RunFacts& f) {
   j["timing"] = {{"wall_s", f.wall_s}};
   j["controller"] = controller_json(f.controller, plan.yaw);
   if (!f.update_us.empty()) j["timing"]["update_us"] = timing_statistics(f.update_us);
+  if (json t = controller_timing_json(f.controller); !t.empty()) j["timing"]["controller"] = t;
   if (plan.judge.in_flight) j["events"] = events_json(f);
   j["scenario"] = plan.output.scenario;
   j["scenario_file"] = plan.output.scenario_file;

@@ -2,6 +2,7 @@
 // summary.json of one run: its verdict, where it ended, the flight metrics, the judge's checks,
 // the controller's report (through the Controller seam's phases and switch event), events of an
 // in-flight failure, timing, and the resolved scenario.
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -32,6 +33,9 @@ struct RunFacts {
 
 /// Every per-update time of the controller's C/GMRES phases, in flight order [us].
 std::vector<double> update_times(const sim::Controller& controller);
+/// The work of each of those updates (ControllerPhase::update_work), in the same order; empty
+/// unless every timed phase counts it.
+std::vector<std::int32_t> update_work(const sim::Controller& controller);
 
 /// The summary, without its "trace" section (the run adds it once the trace is committed).
 nlohmann::json run_summary(const RunFacts& facts);

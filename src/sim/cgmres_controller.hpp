@@ -31,7 +31,8 @@ class CgmresControllerBase : public Controller {
  public:
   const CgmresReport& report() const { return report_; }
   std::vector<ControllerPhase> phases() const override {
-    return {{name(), report_figures(report_), &report_.update_us, 0.0, std::nullopt}};
+    return {{name(), report_figures(report_), &report_.update_us, 0.0, std::nullopt,
+             &report_.update_evaluations, report_timing(report_)}};
   }
   TraceSchema trace_columns() const override { return columns_; }
   void trace_values(RowCursor& out) const override {
@@ -85,7 +86,10 @@ class CgmresController final : public CgmresControllerBase {
     report_.stage_layout = std::string(Bounds::stage_layout);
     report_.decision_dimension = solver_.decision_dimension();
     report_.working_rotors = problem_.working_count();
-    report_.update_us.reserve(static_cast<std::size_t>(std::max(0L, expected_updates)));
+    const auto reserved = static_cast<std::size_t>(std::max(0L, expected_updates));
+    report_.update_us.reserve(reserved);
+    report_.update_path.reserve(reserved);
+    report_.update_evaluations.reserve(reserved);
   }
 
   std::string name() const override { return "cgmres-" + std::string(Model::name); }
@@ -98,14 +102,17 @@ class CgmresController final : public CgmresControllerBase {
     track_closest_pitch(t, x);
     if (!started_ && !start(t, x, out)) return out;
     const auto t0 = std::chrono::steady_clock::now();
-    if (solver_.settings().method == solver::Method::converged && !converge(t, x, out)) return out;
+    long correction_evaluations = 0;
+    if (solver_.settings().method == solver::Method::converged &&
+        !converge(t, x, out, correction_evaluations))
+      return out;
     out.thrusts = solver_.control();  // u(t) = u_0(t), step 2
     last_dummy_ = solver_.dummy_inputs();
     if (report_.settings.prediction_diagnostics) record_prediction(t, x);
     const solver::UpdateResult r = solver_.update(t, x);  // U(t + dt), steps 3-4
     last_update_us_ =
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
-    record_update(t, r);
+    record_update(t, r, correction_evaluations);
     if (r.status != solver::UpdateStatus::ok) return fail_update(out, t, x, r);
     return out;
   }
@@ -189,10 +196,12 @@ class CgmresController final : public CgmresControllerBase {
   }
 
   /// The converged reference: F(U, x(t), t) = 0 to the tolerance first, and its u_0 at once.
-  bool converge(double t, const typename Model::State& x, ControlOutput& out) {
+  /// `evaluations` gets the F evaluations of its corrections.
+  bool converge(double t, const typename Model::State& x, ControlOutput& out, long& evaluations) {
     const solver::SolverSettings& settings = solver_.settings();
     const solver::CorrectionResult c =
         solver_.correct(t, x, settings.solve_max_iterations, settings.solve_tolerance);
+    evaluations = c.evaluations;
     report_.corrections.add(t, c);
     last_newton_steps_ = c.steps;
     last_corrected_opt_error_ = c.final_norm;
@@ -203,8 +212,9 @@ class CgmresController final : public CgmresControllerBase {
     return false;
   }
 
-  /// The update's figures into the per-sample columns and the run's report.
-  void record_update(double t, const solver::UpdateResult& r) {
+  /// The update's figures into the per-sample columns and the run's report; the converged
+  /// reference's corrections before it took correction_evaluations.
+  void record_update(double t, const solver::UpdateResult& r, long correction_evaluations) {
     if (solver_.settings().method == solver::Method::continuation) {
       last_newton_steps_ = r.safeguard_fired ? r.correction.steps : 0;
       last_corrected_opt_error_ = r.safeguard_fired ? r.correction.final_norm : r.optimality_error;
@@ -215,7 +225,15 @@ class CgmresController final : public CgmresControllerBase {
       if (report_.restarts++ == 0) report_.first_restart_t = t;
       report_.last_restart_t = t;
     }
+    const bool converged = solver_.settings().method == solver::Method::converged;
+    if (report_.largest_update_index < 0 ||
+        last_update_us_ > report_.update_us[report_.largest_update_index]) {
+      report_.largest_update_index = static_cast<long>(report_.update_us.size());
+      report_.largest_update_t = t;
+    }
     report_.update_us.push_back(last_update_us_);
+    report_.update_path.push_back(converged ? solver::UpdatePath::converged : r.path);
+    report_.update_evaluations.push_back(static_cast<std::int32_t>(r.evaluations + correction_evaluations));
     ++report_.updates;
     if (r.status == solver::UpdateStatus::ok) {  // (a failed update may stop before GMRES)
       report_.gmres.add(r.gmres);

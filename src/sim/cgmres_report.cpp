@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 namespace hexmpc::sim {
 
@@ -53,6 +55,64 @@ void add_corrections(const CgmresReport& r, Report& out) {
   }
 }
 
+/// The median of v (NaN when empty); v is a copy, reordered.
+double median_of(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  const auto mid = v.begin() + static_cast<long>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  if (v.size() % 2 == 1) return *mid;
+  return 0.5 * (*mid + *std::max_element(v.begin(), mid));
+}
+
+ReportValue finite_or_null(double v) { return std::isfinite(v) ? ReportValue(v) : ReportValue(nullptr); }
+
+/// The run's median time per evaluation of F: over its continuation updates (over all updates
+/// for the converged reference, whose every update corrects first). NaN without such updates.
+double median_us_per_evaluation(const CgmresReport& r) {
+  const solver::UpdatePath calibrating = r.settings.method == solver::Method::converged
+                                             ? solver::UpdatePath::converged
+                                             : solver::UpdatePath::continuation;
+  std::vector<double> per;
+  per.reserve(r.update_us.size());
+  for (std::size_t k = 0; k < r.update_us.size(); ++k) {
+    if (r.update_path[k] == calibrating && r.update_evaluations[k] > 0)
+      per.push_back(r.update_us[k] / r.update_evaluations[k]);
+  }
+  return median_of(std::move(per));
+}
+
+/// The updates that took `path`: their times, and the most evaluations one took.
+struct PathUpdates {
+  std::vector<double> us;
+  long most_evaluations = 0;
+};
+PathUpdates updates_on(const CgmresReport& r, solver::UpdatePath path) {
+  PathUpdates out;
+  for (std::size_t k = 0; k < r.update_us.size(); ++k) {
+    if (r.update_path[k] != path) continue;
+    out.us.push_back(r.update_us[k]);
+    out.most_evaluations = std::max<long>(out.most_evaluations, r.update_evaluations[k]);
+  }
+  return out;
+}
+
+/// paths/NAME/... for every path the settings allow (report_figures()).
+void add_paths(const CgmresReport& r, Report& out) {
+  for (const auto& [path, path_name] : solver::kUpdatePathNames) {
+    if (!solver::path_possible(r.settings, path)) continue;
+    const PathUpdates on = updates_on(r, path);
+    const solver::PathCap cap = solver::path_cap(r.settings, path);
+    const std::string at = "paths/" + std::string(path_name) + "/";
+    const long count = static_cast<long>(on.us.size());
+    out.insert(out.end(),
+               {{at + "updates", "", count},
+                {at + "evaluations_max", "", count > 0 ? ReportValue(on.most_evaluations) : nullptr},
+                {at + "cap_evaluations", "", cap.evaluations}});
+    if (cap.stage_newton_iterations > 0)
+      out.push_back({at + "cap_stage_newton", "", cap.stage_newton_iterations});
+  }
+}
+
 }  // namespace
 
 Report report_figures(const CgmresReport& r) {
@@ -99,6 +159,38 @@ Report report_figures(const CgmresReport& r) {
                            {"restart/last_t", "s", time_or_null(r.restarts, r.last_restart_t)}});
   }
   if (solver::corrections_enabled(settings)) add_corrections(r, out);
+  add_paths(r, out);
+  return out;
+}
+
+Report report_timing(const CgmresReport& r) {
+  Report out;
+  const double per_evaluation = median_us_per_evaluation(r);
+  for (const auto& [path, path_name] : solver::kUpdatePathNames) {
+    if (!solver::path_possible(r.settings, path)) continue;
+    const PathUpdates on = updates_on(r, path);
+    const double estimate =
+        static_cast<double>(solver::path_cap(r.settings, path).evaluations) * per_evaluation;
+    const double largest = on.us.empty() ? std::nan("") : *std::max_element(on.us.begin(), on.us.end());
+    const std::string at = "paths/" + std::string(path_name) + "/";
+    out.insert(out.end(),
+               {{at + "median_us", "us", finite_or_null(median_of(on.us))},
+                {at + "max_us", "us", finite_or_null(largest)},
+                {at + "cap_estimate_us", "us", finite_or_null(estimate)},
+                {at + "cap_fits_dt", "",
+                 std::isfinite(estimate) ? ReportValue(estimate < r.settings.dt * 1e6) : nullptr}});
+  }
+  if (r.largest_update_index < 0) return out;
+  const auto k = static_cast<std::size_t>(r.largest_update_index);
+  const double evaluations = r.update_evaluations[k];
+  out.insert(out.end(),
+             {{"largest_update/us", "us", r.update_us[k]},
+              {"largest_update/t", "s", r.largest_update_t},
+              {"largest_update/path", "", name(name_of(solver::kUpdatePathNames, r.update_path[k]))},
+              {"largest_update/evaluations", "", static_cast<long>(evaluations)},
+              {"largest_update/median_us_per_evaluation", "us", finite_or_null(per_evaluation)},
+              {"largest_update/unexplained_us", "us",
+               finite_or_null(r.update_us[k] - evaluations * per_evaluation)}});
   return out;
 }
 

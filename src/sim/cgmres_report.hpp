@@ -2,6 +2,8 @@
 // What a C/GMRES controller reports of a run: its per-sample trace columns and its summary
 // figures, as named values (sim/controller.hpp). Nothing above sim/ knows these types: the
 // summary, the memory estimate and the Python module read the names.
+#include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -9,6 +11,7 @@
 #include "sim/controller.hpp"
 #include "solver/solver_settings.hpp"
 #include "solver/solver_status.hpp"
+#include "solver/update_paths.hpp"
 
 namespace hexmpc::sim {
 
@@ -48,7 +51,12 @@ struct CgmresReport {
   double max_optimality_error = 0.0;
   double max_optimality_error_t = 0.0;
   std::vector<double> update_us;  // one per update, steady clock, reserved up front
-  double max_defect_norm = 0.0;   // multiple shooting: the largest defect norm at an update's start
+  // The path of each update and its evaluations of F (13), beside update_us (reserved with it).
+  std::vector<solver::UpdatePath> update_path;
+  std::vector<std::int32_t> update_evaluations;
+  long largest_update_index = -1;  // into update_us, -1 before the first update
+  double largest_update_t = 0.0;   // the time of that update [s]
+  double max_defect_norm = 0.0;    // multiple shooting: the largest defect norm at an update's start
   double max_defect_norm_t = 0.0;
   GmresStats gmres;             // the continuation updates' solves of (15)
   CorrectionStats corrections;  // the safeguard's or the converged reference's
@@ -57,8 +65,21 @@ struct CgmresReport {
   double first_restart_t = -1.0, last_restart_t = -1.0;
 };
 
-/// The summary figures of a report (the controller object of summary.json).
+/// The bytes a report reserves per update (update_us, update_path, update_evaluations).
+inline constexpr std::size_t kReportBytesPerUpdate =
+    sizeof(double) + sizeof(solver::UpdatePath) + sizeof(std::int32_t);
+
+/// The summary figures of a report (the controller object of summary.json). Per path an update
+/// can take (solver/update_paths.hpp), paths/NAME/: the updates on it, the most evaluations of F
+/// one took, and the cap of the settings (cap_evaluations, and cap_stage_newton for a restart).
 Report report_figures(const CgmresReport& report);
+
+/// Its figures read off the clock (the summary's timing.controller): per path, paths/NAME/ the
+/// median and largest time of its updates, the cost of its cap at the run's median time per
+/// evaluation (cap_estimate_us) and whether that fits dt (cap_fits_dt); largest_update/ the
+/// slowest update's time, t, path and evaluations, and unexplained_us, the part of its time that
+/// its evaluations at that median do not explain (the machine's: preemption, interrupts, caches).
+Report report_timing(const CgmresReport& report);
 
 /// The trace columns of a C/GMRES controller with these settings: u1_dummy..u6_dummy (in
 /// `dummy_unit`: the bound policy's second stage input), opt_error, update_us; with

@@ -2,6 +2,7 @@
 // The controller seam: once per sample, thrusts = controller.control(t, measured_state). The
 // closed loop does not know what is behind it; a controller switch is one controller replacing
 // another.
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <variant>
@@ -31,6 +32,12 @@ struct ControllerPhase {
   const std::vector<double>* update_us = nullptr;  // the time of each timed update [us], if timed
   std::optional<double> from;                      // none: the run ended before this phase began
   std::optional<double> to;                        // none: it flew to the end of the run
+  /// The work of each timed update in the method's own unit (C/GMRES: evaluations of F (13)),
+  /// beside update_us; null when the method does not count it.
+  const std::vector<std::int32_t>* update_work = nullptr;
+  /// Figures read off the clock, which differ between runs of the same input (the summary puts
+  /// them under "timing", apart from the figures above).
+  Report timing;
 };
 
 /// A controller switch in flight (Sec. 5): when it happened and the commands around it.
@@ -62,7 +69,9 @@ class Controller {
   /// Their values for the last control() call, in that order.
   virtual void trace_values(RowCursor& /*out*/) const {}
   /// Its phases (the summary's controller figures): by default one, with no figures of its own.
-  virtual std::vector<ControllerPhase> phases() const { return {{name(), {}, nullptr, 0.0, std::nullopt}}; }
+  virtual std::vector<ControllerPhase> phases() const {
+    return {{name(), {}, nullptr, 0.0, std::nullopt, nullptr, {}}};
+  }
   /// A switch's event, for a controller that switches; none for the others.
   virtual std::optional<SwitchEvent> switch_event() const { return std::nullopt; }
 };

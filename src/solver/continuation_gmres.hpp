@@ -95,30 +95,13 @@ class ContinuationGmres {
   /// Algorithm 1, steps 3-4 at time t with the measured x(t): U(t) -> U(t + dt). When the status
   /// is not ok, U and U_dot are left unchanged.
   UpdateResult update(double t, const State& x) {
+    const long evaluations_before = nlp_.evaluations();
     UpdateResult result;
-    // F(U(t), x(t), t) of (13), judged by the policy: restart, corrections or a stop.
-    if (!start_update(t, x, result)) return result;
-    // Predict: x1 = x + h f(x, u_0) (8), t1 = t + h, the products' base U1 = U + h U_dot.
-    Prediction prediction;
-    if (!predict(t, x, prediction)) {
-      result.status = UpdateStatus::model_singular;
-      return result;
-    }
-    // Solve (15) for U_dot by GMRES, kmax iterations or to gmres_tolerance (and X_dot, Lambda_dot
-    // with multiple shooting).
-    if (solve_rates(prediction, result.gmres) != ModelStatus::ok) {
-      result.status = UpdateStatus::model_singular;
-      U_dot_.setZero();
-      return result;
-    }
-    if (!U_dot_.allFinite() || !nlp_.rates_finite()) {
-      U_dot_.setZero();
-      return non_finite(result, NonFiniteSource::update_direction, -1);
-    }
-    // Accept dt U_dot, or less of it (the step limit); advance U(t + dt) = U(t) + U_dot dt.
-    const double step = policy_.step_scale(U_dot_, result.step_limited);
-    U_ += step * U_dot_;
-    nlp_.advance(step);
+    run_update(t, x, result);
+    result.evaluations = nlp_.evaluations() - evaluations_before;
+    result.path = result.restarted         ? UpdatePath::restart
+                  : result.safeguard_fired ? UpdatePath::safeguard
+                                           : UpdatePath::continuation;
     return result;
   }
 
@@ -131,12 +114,15 @@ class ContinuationGmres {
       throw std::logic_error("CgmresSolver::correct needs method converged or safeguard_corrections > 0");
     }
     fill_parameters(t, parameters_);
+    const long evaluations_before = nlp_.evaluations();
     CorrectionResult result;
     if (nlp_.residual(problem_, dtau_at(t), x, U_, parameters_, F_) != ModelStatus::ok) {
       result.initial_norm = result.final_norm = std::numeric_limits<double>::quiet_NaN();
-      return result;
+    } else {
+      result = correct_from_residual(t, x, max_steps, tolerance);
     }
-    return correct_from_residual(t, x, max_steps, tolerance);
+    result.evaluations = nlp_.evaluations() - evaluations_before;
+    return result;
   }
 
   bool corrections_enabled() const { return corrections_.has_value(); }
@@ -201,6 +187,34 @@ class ContinuationGmres {
     double t1 = 0.0, dtau = 0.0, carry = 0.0;
     ModelStatus status = ModelStatus::ok;  // of F(U1, x1, t1)
   };
+
+  /// update()'s steps (predict, solve (15), accept, advance), into result.
+  void run_update(double t, const State& x, UpdateResult& result) {
+    // F(U(t), x(t), t) of (13), judged by the policy: restart, corrections or a stop.
+    if (!start_update(t, x, result)) return;
+    // Predict: x1 = x + h f(x, u_0) (8), t1 = t + h, the products' base U1 = U + h U_dot.
+    Prediction prediction;
+    if (!predict(t, x, prediction)) {
+      result.status = UpdateStatus::model_singular;
+      return;
+    }
+    // Solve (15) for U_dot by GMRES, kmax iterations or to gmres_tolerance (and X_dot, Lambda_dot
+    // with multiple shooting).
+    if (solve_rates(prediction, result.gmres) != ModelStatus::ok) {
+      result.status = UpdateStatus::model_singular;
+      U_dot_.setZero();
+      return;
+    }
+    if (!U_dot_.allFinite() || !nlp_.rates_finite()) {
+      U_dot_.setZero();
+      non_finite(result, NonFiniteSource::update_direction, -1);
+      return;
+    }
+    // Accept dt U_dot, or less of it (the step limit); advance U(t + dt) = U(t) + U_dot dt.
+    const double step = policy_.step_scale(U_dot_, result.step_limited);
+    U_ += step * U_dot_;
+    nlp_.advance(step);
+  }
 
   bool preconditioned() const { return settings_.preconditioner == Preconditioner::stage_block; }
   double dtau_at(double t) const { return horizon_length(t) / settings_.N; }

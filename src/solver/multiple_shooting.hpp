@@ -68,6 +68,9 @@ class MultipleShootingNlp {
   /// A new U (set_decision()): X and Lambda follow it at the next residual().
   void mark_stale() { stale_ = true; }
 
+  /// F evaluations so far (ShootingSweeps::evaluations()).
+  long evaluations() const { return sweeps_.evaluations(); }
+
   /// ||F||_2 with the defects.
   double norm(const Eigen::VectorXd& F) const {
     return std::sqrt(F.squaredNorm() + sweeps_.defect_squared_norm());

@@ -14,6 +14,7 @@
 #include "solver/gmres.hpp"
 #include "solver/solver_settings.hpp"
 #include "solver/solver_status.hpp"
+#include "solver/update_paths.hpp"
 
 namespace hexmpc::solver {
 
@@ -90,11 +91,12 @@ class NewtonCorrections {
 
  private:
   /// Armijo on ||F||: U_line = U + a step for a = 1, 1/2, ... 1/1024 until ||F(U_line)|| <
-  /// (1 - 1e-4 a) norm; F_line and trial_norm are then those of U_line. False when none falls.
+  /// (1 - 1e-4 a) norm (kLineSearchTrials trials); F_line and trial_norm are then those of U_line.
+  /// False when none falls.
   bool line_search(const Problem& problem, Nlp& nlp, double dtau, const State& x, const Parameters& p,
                    const Eigen::VectorXd& U, double norm, double& trial_norm) {
     double a = 1.0;
-    for (int halving = 0; halving <= 10; ++halving, a *= 0.5) {
+    for (int trial = 0; trial < kLineSearchTrials; ++trial, a *= 0.5) {
       U_line_ = U + a * step_;
       if (!nlp.line_trial(problem, dtau, x, U_line_, p, a, F_line_, trial_norm)) continue;
       if (trial_norm < (1.0 - 1e-4 * a) * norm) return true;

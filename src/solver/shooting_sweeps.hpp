@@ -62,6 +62,7 @@ class ShootingSweeps {
                             const std::vector<Parameter>& p, double carry, Eigen::Ref<Eigen::VectorXd> F) {
     // The two sweeps are functions of their own: an update ran about 4% faster so than with both
     // in this one (BM_Update, best of 6 interleaved runs; the residual alone was the same).
+    ++evaluations_;
     const bool forward_ok = forward_sweep(problem, dtau, x, U, p, carry);
     const bool backward_ok = backward_sweep(problem, dtau, U, p, carry, F);
     return forward_ok && backward_ok ? ModelStatus::ok : ModelStatus::singular;
@@ -73,6 +74,7 @@ class ShootingSweeps {
   ModelStatus residual(const Problem& problem, double dtau, const State& x, const Eigen::VectorXd& U,
                        const std::vector<Parameter>& p, const Trajectory& X, const Trajectory& Lambda,
                        Eigen::Ref<Eigen::VectorXd> F, Trajectory& defect_X, Trajectory& defect_Lambda) {
+    ++evaluations_;
     bool ok = true;
     for (int i = 0; i < N_; ++i) problem.stage_thrusts(U.segment(i * m_, m_), terms_[i]);
     for (int i = 0; i < N_; ++i) {  // F_X,i: (12a) as a residual
@@ -171,6 +173,10 @@ class ShootingSweeps {
            sizeof(typename Problem::StageTerms) * static_cast<std::size_t>(N);
   }
 
+  /// The evaluations of F so far (carried_sweep() and residual() calls, one each): the unit of an
+  /// update's work, which solver/update_paths.hpp caps per path.
+  long evaluations() const { return evaluations_; }
+
   const Trajectory& xs() const { return xs_; }
   const Trajectory& lambdas() const { return lambdas_; }
   const Trajectory& X() const { return X_; }
@@ -214,6 +220,7 @@ class ShootingSweeps {
   std::vector<typename Problem::StageTerms> terms_;  // from the forward sweep, for the backward one
   Trajectory X_, Lambda_;                            // multiple shooting's unknowns
   Trajectory defect_X_, defect_Lambda_;              // F_X, F_Lambda at (U, X, Lambda)
+  long evaluations_ = 0;                             // carried_sweep() and residual() calls
 };
 
 }  // namespace hexmpc::solver

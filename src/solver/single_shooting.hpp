@@ -44,6 +44,9 @@ class SingleShootingNlp {
   /// A new U (set_decision()): nothing else to resimulate.
   void mark_stale() {}
 
+  /// F evaluations so far (ShootingSweeps::evaluations()).
+  long evaluations() const { return sweeps_.evaluations(); }
+
   /// ||F||_2.
   double norm(const Eigen::VectorXd& F) const { return F.norm(); }
   double defect_norm() const { return 0.0; }

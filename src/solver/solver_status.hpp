@@ -1,6 +1,7 @@
 #pragma once
 // What an update or the start-up of the C/GMRES solver reports.
 #include "solver/gmres.hpp"
+#include "solver/update_paths.hpp"
 
 namespace hexmpc::solver {
 
@@ -32,6 +33,7 @@ struct CorrectionResult {
   double initial_norm = 0.0;  // ||F||_2 before
   double final_norm = 0.0;    // ||F||_2 after
   bool converged = false;     // final_norm <= the tolerance asked for
+  long evaluations = 0;       // of F (13), by correct() (with its F(U, x, t)); 0 inside an update
 };
 
 /// Report of one update(t, x).
@@ -51,6 +53,10 @@ struct UpdateResult {
   bool step_limited = false;  // the continuation step was scaled down to step_limit
   bool restarted = false;     // restart_threshold: U was solved afresh by (17) and T(t) reset to 0
   CorrectionResult correction;
+  /// The path it took (restart before safeguard before continuation) and its evaluations of F
+  /// (13), at most path_cap(settings, path).evaluations (update_paths.hpp).
+  UpdatePath path = UpdatePath::continuation;
+  long evaluations = 0;
 };
 
 /// Report of the Newton start-up on (17).

@@ -1,6 +1,7 @@
 // The Euler-angle controller (issue 5): it hits the singularity from the paper's start and says so,
 // and recovers from a benign start; hexmpc bench times both models in one run.
 #include <gtest/gtest.h>
+#include <sched.h>
 
 #include <nlohmann/json.hpp>
 
@@ -20,7 +21,8 @@ TEST(EulerController, PaperStartEndsSingularWithTheTraceKept) {
   EXPECT_EQ(s["status"], "singular");
   const std::string msg = s["message"];
   EXPECT_NE(msg.find("singularity of W(eta)"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("measured pitch reached 88.3"), std::string::npos) << msg;  // the start, 1.6 deg from lock
+  EXPECT_NE(msg.find("measured pitch reached 88.3"), std::string::npos)
+      << msg;  // the start, 1.6 deg from lock
   EXPECT_EQ(s["controller"]["model"], "euler");
   EXPECT_EQ(s["controller"]["decision_dimension"], 750);
   // The trace is complete up to the failing sample and has no non-finite number in it.
@@ -67,17 +69,25 @@ TEST(BenchCommand, TimesBothModelsAndWritesCsvAndJson) {
     EXPECT_EQ(row["updates_timed"], 2 * (301 - 50));
     EXPECT_GT(row["median_us"].get<double>(), 0.0);
     EXPECT_LE(row["median_us"].get<double>(), row["p99_us"].get<double>());
-    EXPECT_LE(row["p99_us"].get<double>(), row["max_us"].get<double>());
+    EXPECT_LE(row["p99_us"].get<double>(), row["p999_us"].get<double>());
+    EXPECT_LE(row["p999_us"].get<double>(), row["max_us"].get<double>());
+    // What the slowest update was made of: its evaluations of F (kmax 5 without a tolerance: 7).
+    EXPECT_EQ(row["max_update_evaluations"], 7);
+    EXPECT_GT(row["median_us_per_evaluation"].get<double>(), 0.0);
+    EXPECT_NEAR(row["max_unexplained_us"].get<double>(),
+                row["max_us"].get<double>() - 7 * row["median_us_per_evaluation"].get<double>(), 1e-9);
     EXPECT_GT(row["ratio_quaternion_over_euler_median"].get<double>(), 0.0);
     const auto& q = row["quantiles_us"];
     ASSERT_EQ(q["p"].size(), q["us"].size());
     EXPECT_EQ(q["p"].front(), 0.0);
     EXPECT_EQ(q["p"].back(), 1.0);
     EXPECT_EQ(q["us"].back().get<double>(), row["max_us"].get<double>());
-    for (std::size_t k = 1; k < q["us"].size(); ++k) EXPECT_LE(q["us"][k - 1].get<double>(), q["us"][k].get<double>());
+    for (std::size_t k = 1; k < q["us"].size(); ++k)
+      EXPECT_LE(q["us"][k - 1].get<double>(), q["us"][k].get<double>());
   }
   EXPECT_TRUE(j["software"].contains("cpu_model"));
   EXPECT_TRUE(j["software"].contains("cxx_flags"));
+  EXPECT_TRUE(j["settings"]["pinned_cpu"].is_null());
   const std::string csv = read_file(dir / "b" / "bench.csv");
   EXPECT_EQ(csv.rfind("scenario,model,runs,statuses,updates,median_us", 0), 0u);
 }
@@ -96,6 +106,43 @@ TEST(BenchCommand, TableKeepsLongNamesApartAndMarksAMissingRatio) {
   const std::string line = r.out.substr(row + 1, r.out.find('\n', row + 1) - row - 1);
   EXPECT_NE(line.find("a_long_scenario_name  quaternion"), std::string::npos) << line;
   EXPECT_NE(line.find("       -  not_recovered"), std::string::npos) << line;  // 0.1 s: not yet recovered
+}
+
+// --pin: on a CPU this process may use, the bench runs pinned and says so; on one it may not, a
+// clear error (exit 2) names the CPUs it may use, and nothing is written.
+TEST(BenchCommand, PinsToAnAllowedCpuAndRejectsOthers) {
+  const auto dir = scratch_dir();
+  write_file(dir / "s.json", R"({"failure": {"case": 1}, "controller": {"type": "cgmres"},
+    "initial_state": {"velocity": [0, 0, 0], "angular_velocity": [0, 0, 0], "euler_angles": [0.349, 0, 0]}})");
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  ASSERT_EQ(sched_getaffinity(0, sizeof(allowed), &allowed), 0);
+  int first = -1, outside = -1;
+  for (int k = 0; k < CPU_SETSIZE; ++k) {
+    if (CPU_ISSET(k, &allowed) && first < 0) first = k;
+    if (!CPU_ISSET(k, &allowed)) outside = k;  // the last CPU not allowed
+  }
+  ASSERT_GE(first, 0);
+  ASSERT_GE(outside, 0);
+  CliResult r =
+      run_cli({"bench", (dir / "s.json").string(), "--duration", "0.05", "--repeat", "1", "--warmup", "0",
+               "--models", "quaternion", "--pin", std::to_string(outside), "--out", (dir / "bad").string()});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--pin: CPU " + std::to_string(outside) + " is not one this process may run on"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad"));
+  r = run_cli({"bench", (dir / "s.json").string(), "--duration", "0.05", "--repeat", "1", "--warmup", "0",
+               "--models", "quaternion", "--pin", std::to_string(first), "--out", (dir / "b").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("pinned to CPU " + std::to_string(first)), std::string::npos) << r.out;
+  EXPECT_EQ(json::parse(read_file(dir / "b" / "bench.json"))["settings"]["pinned_cpu"], first);
+  cpu_set_t now;
+  CPU_ZERO(&now);
+  ASSERT_EQ(sched_getaffinity(0, sizeof(now), &now), 0);
+  EXPECT_EQ(CPU_COUNT(&now), 1);  // the bench runs in this process: it is pinned now ...
+  EXPECT_TRUE(CPU_ISSET(first, &now));
+  ASSERT_EQ(sched_setaffinity(0, sizeof(allowed), &allowed), 0);  // ... and set free for the next tests
 }
 
 TEST(BenchCommand, RejectsBadInputBeforeTiming) {

@@ -4,9 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-#include <nlohmann/json.hpp>
 
 #include "support/cli.hpp"
 
@@ -14,7 +14,6 @@ namespace hexmpc::test {
 namespace {
 
 using nlohmann::json;
-
 
 TEST(CgmresRun, Case1RecoversFromATwentyDegreeTilt) {
   const auto dir = scratch_dir();
@@ -54,7 +53,8 @@ TEST(CgmresRun, PaperCase1AtKmax5DivergesAndSaysWhere) {
   // At the paper's settings case 1 diverges (paper-notes.md: so does the best public
   // implementation at kmax = 5). The run must stop with a clear status, keep the trace, exit 3.
   const auto dir = scratch_dir();
-  const CliResult r = run_cli({"run", source_path("configs/paper/case1.json").string(), "--out", dir.string()});
+  const CliResult r =
+      run_cli({"run", source_path("configs/paper/case1.json").string(), "--out", dir.string()});
   ASSERT_EQ(r.code, 3) << r.out << r.err;
   EXPECT_NE(r.err.find("diverged"), std::string::npos) << r.err;
   const json s = json::parse(read_file(dir / "summary.json"));
@@ -74,7 +74,8 @@ TEST(CgmresRun, PaperCase1AtKmax5DivergesAndSaysWhere) {
 
 TEST(CgmresRun, DecisionDimensionFollowsTheWorkingRotors) {
   const auto dir = scratch_dir();
-  for (const auto& [failure, dim] : std::vector<std::pair<std::string, int>>{{"{}", 900}, {R"({"case": 5})", 450}}) {
+  for (const auto& [failure, dim] :
+       std::vector<std::pair<std::string, int>>{{"{}", 900}, {R"({"case": 5})", 450}}) {
     write_file(dir / "s.json", R"({"failure": )" + failure + R"(, "controller": {"type": "cgmres"},
       "airframe": {"u_max": 12}, "simulation": {"duration": 0.01}})");
     const CliResult r = run_cli({"run", (dir / "s.json").string(), "--out", (dir / "o").string(), "-q"});
@@ -101,8 +102,9 @@ TEST(CgmresRun, EquilibriumYawRateIsResolvedAtStartUp) {
 // the tolerance, and the trace and summary say so sample by sample.
 TEST(CgmresRun, ConvergedReferenceSolvesEverySampleToTheTolerance) {
   const auto dir = scratch_dir();
-  const CliResult r = run_cli({"run", source_path("configs/recommended/case1.json").string(), "--out", dir.string(),
-                               "--set", "/simulation/duration=0.2", "--set", "/controller/method=converged", "-q"});
+  const CliResult r =
+      run_cli({"run", source_path("configs/recommended/case1.json").string(), "--out", dir.string(), "--set",
+               "/simulation/duration=0.2", "--set", "/controller/method=converged", "-q"});
   ASSERT_EQ(r.code, 0) << r.err;
   const json s = json::parse(read_file(dir / "summary.json"));
   const json& c = s["controller"];
@@ -129,8 +131,9 @@ TEST(CgmresRun, ConvergedReferenceSolvesEverySampleToTheTolerance) {
 // start as single shooting does (case 4 of the recommended setting, the first 0.5 s).
 TEST(CgmresRun, MultipleShootingReportsItsDefects) {
   const auto dir = scratch_dir();
-  const CliResult r = run_cli({"run", source_path("configs/recommended/case4.json").string(), "--out", dir.string(),
-                               "--set", "/simulation/duration=0.5", "--set", "/controller/shooting=multiple", "-q"});
+  const CliResult r =
+      run_cli({"run", source_path("configs/recommended/case4.json").string(), "--out", dir.string(), "--set",
+               "/simulation/duration=0.5", "--set", "/controller/shooting=multiple", "-q"});
   ASSERT_EQ(r.code, 0) << r.err;
   const json s = json::parse(read_file(dir / "summary.json"));
   const json& c = s["controller"];
@@ -157,8 +160,8 @@ TEST(CgmresRun, MultipleShootingReportsItsDefects) {
   EXPECT_DOUBLE_EQ(largest, max_defect);
   // Single shooting has neither.
   const auto single = dir / "single";
-  ASSERT_EQ(run_cli({"run", source_path("configs/recommended/case4.json").string(), "--out", single.string(), "--set",
-                     "/simulation/duration=0.05", "-q"})
+  ASSERT_EQ(run_cli({"run", source_path("configs/recommended/case4.json").string(), "--out", single.string(),
+                     "--set", "/simulation/duration=0.05", "-q"})
                 .code,
             0);
   const json s1 = json::parse(read_file(single / "summary.json"));
@@ -172,8 +175,8 @@ TEST(CgmresRun, SafeguardIsReportedAndInertBelowItsThreshold) {
   const auto dir = scratch_dir();
   const std::string config = source_path("configs/paper/case1.json").string();
   const auto run = [&](const std::string& out, std::vector<std::string> sets) {
-    std::vector<std::string> args{"run", config, "--out", (dir / out).string(), "--no-trace", "-q",
-                                  "--set", "/simulation/duration=0.05"};
+    std::vector<std::string> args{"run",        config, "--out", (dir / out).string(),
+                                  "--no-trace", "-q",   "--set", "/simulation/duration=0.05"};
     args.insert(args.end(), sets.begin(), sets.end());
     const CliResult r = run_cli(args);
     EXPECT_EQ(r.code, 0) << r.err;
@@ -194,8 +197,49 @@ TEST(CgmresRun, SafeguardIsReportedAndInertBelowItsThreshold) {
   EXPECT_EQ(eager["controller"]["safeguard"]["max_corrections"], 1);
 }
 
+// The summary's paths (issue 26): the updates on each path the settings allow add up to all of
+// them and none took more evaluations of F than its cap; the clock's figures (timing.controller)
+// give each path's largest time and the largest update's path, which is the timing block's max.
+TEST(CgmresRun, SummaryReportsEveryPathAndTheLargestUpdate) {
+  const auto dir = scratch_dir();
+  const CliResult r = run_cli({"run", source_path("configs/recommended/case1.json").string(), "--out",
+                               (dir / "rec").string(), "--no-trace", "-q", "--set",
+                               "/simulation/duration=0.3", "--set", "/controller/safeguard_threshold=0.002"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json s = json::parse(read_file(dir / "rec" / "summary.json"));
+  const json& c = s["controller"];
+  ASSERT_TRUE(c.contains("paths")) << c.dump(2);
+  const json& clock = s["timing"]["controller"];
+  long total = 0;
+  for (const char* path : {"continuation", "safeguard", "restart"}) {
+    ASSERT_TRUE(c["paths"].contains(path)) << path;
+    const json& p = c["paths"][path];
+    total += p["updates"].get<long>();
+    if (p["updates"].get<long>() > 0) {
+      EXPECT_LE(p["evaluations_max"].get<long>(), p["cap_evaluations"].get<long>()) << path;
+      EXPECT_LE(clock["paths"][path]["max_us"].get<double>(), clock["largest_update"]["us"].get<double>())
+          << path;
+    } else {
+      EXPECT_TRUE(clock["paths"][path]["max_us"].is_null()) << path;
+    }
+    EXPECT_TRUE(clock["paths"][path]["cap_fits_dt"].is_boolean()) << path;
+    EXPECT_FALSE(p.contains("max_us")) << path;  // the clock's figures are under timing only
+  }
+  EXPECT_FALSE(c["paths"].contains("converged"));
+  EXPECT_EQ(total, c["updates"].get<long>());
+  // ||F|| starts above 0.002 at some samples of the first 0.3 s and below it at others.
+  EXPECT_GT(c["paths"]["safeguard"]["updates"].get<long>(), 0);
+  EXPECT_GT(c["paths"]["continuation"]["updates"].get<long>(), 0);
+  EXPECT_EQ(c["paths"]["restart"]["cap_stage_newton"], 50);
+  EXPECT_EQ(clock["largest_update"]["us"], s["timing"]["update_us"]["max"]);
+  const std::string largest = clock["largest_update"]["path"];
+  EXPECT_TRUE(largest == "continuation" || largest == "safeguard" || largest == "restart") << largest;
+  EXPECT_GE(clock["largest_update"]["evaluations"].get<long>(), 2);
+}
+
 // Invalid solver settings (kmax = 0, kmax > dim U, kmax for an open loop) are hostile files of
-// tests/data/bad/ (KmaxZero, KmaxAboveDimU, KmaxWithOpenLoop), checked by tests/io/test_scenario_validation.cpp.
+// tests/data/bad/ (KmaxZero, KmaxAboveDimU, KmaxWithOpenLoop), checked by
+// tests/io/test_scenario_validation.cpp.
 
 }  // namespace
 }  // namespace hexmpc::test

@@ -13,7 +13,8 @@ SPEC = {
     "set": {"/simulation/duration": 1.0},
     "grid": [{"name": "kmax", "pointer": "/controller/kmax", "values": [2, 4]}],
 }
-TIMING = {"update_us_median", "update_us_p99", "update_us_max", "wall_s"}
+TIMING = {"update_us_median", "update_us_p99", "update_us_max", "update_us_p999", "largest_update_path",
+          "wall_s"}
 
 
 def read_csv(path):
