@@ -66,19 +66,28 @@ double median_of(std::vector<double> v) {
 
 ReportValue finite_or_null(double v) { return std::isfinite(v) ? ReportValue(v) : ReportValue(nullptr); }
 
-/// The run's median time per evaluation of F: over its continuation updates (over all updates
-/// for the converged reference, whose every update corrects first). NaN without such updates.
-double median_us_per_evaluation(const CgmresReport& r) {
-  const solver::UpdatePath calibrating = r.settings.method == solver::Method::converged
-                                             ? solver::UpdatePath::converged
-                                             : solver::UpdatePath::continuation;
+/// The run's median time per evaluation of F over its updates on `path` (NaN without any).
+double median_us_per_evaluation(const CgmresReport& r, solver::UpdatePath path) {
   std::vector<double> per;
   per.reserve(r.update_us.size());
   for (std::size_t k = 0; k < r.update_us.size(); ++k) {
-    if (r.update_path[k] == calibrating && r.update_evaluations[k] > 0)
+    if (r.update_path[k] == path && r.update_evaluations[k] > 0)
       per.push_back(r.update_us[k] / r.update_evaluations[k]);
   }
   return median_of(std::move(per));
+}
+
+/// The time per evaluation a path's figures are read at: its own updates' median where it ran,
+/// else that of the run's common path (continuation; converged for the converged reference),
+/// which underestimates the corrections' paths: their longer GMRES orthogonalises against more
+/// vectors per evaluation. NaN when neither ran. `from` gets the path it came from.
+double rate_for(const CgmresReport& r, solver::UpdatePath path, solver::UpdatePath& from) {
+  from = path;
+  const double own = median_us_per_evaluation(r, path);
+  if (std::isfinite(own)) return own;
+  from = r.settings.method == solver::Method::converged ? solver::UpdatePath::converged
+                                                        : solver::UpdatePath::continuation;
+  return median_us_per_evaluation(r, from);
 }
 
 /// The updates that took `path`: their times, and the most evaluations one took.
@@ -165,17 +174,20 @@ Report report_figures(const CgmresReport& r) {
 
 Report report_timing(const CgmresReport& r) {
   Report out;
-  const double per_evaluation = median_us_per_evaluation(r);
   for (const auto& [path, path_name] : solver::kUpdatePathNames) {
     if (!solver::path_possible(r.settings, path)) continue;
     const PathUpdates on = updates_on(r, path);
-    const double estimate =
-        static_cast<double>(solver::path_cap(r.settings, path).evaluations) * per_evaluation;
+    solver::UpdatePath from = path;
+    const double rate = rate_for(r, path, from);
+    const double estimate = static_cast<double>(solver::path_cap(r.settings, path).evaluations) * rate;
     const double largest = on.us.empty() ? std::nan("") : *std::max_element(on.us.begin(), on.us.end());
     const std::string at = "paths/" + std::string(path_name) + "/";
     out.insert(out.end(),
                {{at + "median_us", "us", finite_or_null(median_of(on.us))},
                 {at + "max_us", "us", finite_or_null(largest)},
+                {at + "us_per_evaluation", "us", finite_or_null(rate)},
+                {at + "us_per_evaluation_from", "",
+                 std::isfinite(rate) ? name(name_of(solver::kUpdatePathNames, from)) : ReportValue(nullptr)},
                 {at + "cap_estimate_us", "us", finite_or_null(estimate)},
                 {at + "cap_fits_dt", "",
                  std::isfinite(estimate) ? ReportValue(estimate < r.settings.dt * 1e6) : nullptr}});
@@ -183,14 +195,15 @@ Report report_timing(const CgmresReport& r) {
   if (r.largest_update_index < 0) return out;
   const auto k = static_cast<std::size_t>(r.largest_update_index);
   const double evaluations = r.update_evaluations[k];
+  solver::UpdatePath from = r.update_path[k];
+  const double rate = rate_for(r, r.update_path[k], from);
   out.insert(out.end(),
              {{"largest_update/us", "us", r.update_us[k]},
               {"largest_update/t", "s", r.largest_update_t},
               {"largest_update/path", "", name(name_of(solver::kUpdatePathNames, r.update_path[k]))},
               {"largest_update/evaluations", "", static_cast<long>(evaluations)},
-              {"largest_update/median_us_per_evaluation", "us", finite_or_null(per_evaluation)},
-              {"largest_update/unexplained_us", "us",
-               finite_or_null(r.update_us[k] - evaluations * per_evaluation)}});
+              {"largest_update/us_per_evaluation", "us", finite_or_null(rate)},
+              {"largest_update/unexplained_us", "us", finite_or_null(r.update_us[k] - evaluations * rate)}});
   return out;
 }
 

@@ -75,10 +75,12 @@ inline constexpr std::size_t kReportBytesPerUpdate =
 Report report_figures(const CgmresReport& report);
 
 /// Its figures read off the clock (the summary's timing.controller): per path, paths/NAME/ the
-/// median and largest time of its updates, the cost of its cap at the run's median time per
-/// evaluation (cap_estimate_us) and whether that fits dt (cap_fits_dt); largest_update/ the
-/// slowest update's time, t, path and evaluations, and unexplained_us, the part of its time that
-/// its evaluations at that median do not explain (the machine's: preemption, interrupts, caches).
+/// median and largest time of its updates, the median time per evaluation of F it is read at
+/// (us_per_evaluation: its own updates', or the continuation's where it never ran, named by
+/// us_per_evaluation_from), its cap's cost at that rate (cap_estimate_us) and whether that fits
+/// dt (cap_fits_dt); largest_update/ the slowest update's time, t, path, evaluations and rate, and
+/// unexplained_us, the part of its time that its evaluations at that rate do not explain (the
+/// machine's: preemption, interrupts, caches).
 Report report_timing(const CgmresReport& report);
 
 /// The trace columns of a C/GMRES controller with these settings: u1_dummy..u6_dummy (in

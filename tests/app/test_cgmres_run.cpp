@@ -235,6 +235,13 @@ TEST(CgmresRun, SummaryReportsEveryPathAndTheLargestUpdate) {
   const std::string largest = clock["largest_update"]["path"];
   EXPECT_TRUE(largest == "continuation" || largest == "safeguard" || largest == "restart") << largest;
   EXPECT_GE(clock["largest_update"]["evaluations"].get<long>(), 2);
+  // Each path's cap is read at its own time per evaluation where it ran, else the continuation's.
+  EXPECT_EQ(clock["paths"]["safeguard"]["us_per_evaluation_from"], "safeguard");
+  EXPECT_EQ(clock["paths"]["restart"]["us_per_evaluation_from"], "continuation");
+  EXPECT_EQ(clock["paths"]["restart"]["us_per_evaluation"],
+            clock["paths"]["continuation"]["us_per_evaluation"]);
+  EXPECT_NEAR(clock["paths"]["safeguard"]["cap_estimate_us"].get<double>(),
+              69 * clock["paths"]["safeguard"]["us_per_evaluation"].get<double>(), 1e-9);
 }
 
 // Invalid solver settings (kmax = 0, kmax > dim U, kmax for an open loop) are hostile files of
