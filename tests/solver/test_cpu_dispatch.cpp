@@ -15,7 +15,10 @@ namespace {
 
 TEST(CpuDispatch, NamesTheCloneThatRuns) {
   const std::string target = kernel_target();
-#if HEXMPC_KERNEL_CLONES
+#if HEXMPC_KERNEL_FMA
+  __builtin_cpu_init();
+  EXPECT_EQ(target, __builtin_cpu_supports("x86-64-v3") ? "x86-64-v3" : "x86-64");
+#elif HEXMPC_KERNEL_CLONES
   __builtin_cpu_init();
   EXPECT_EQ(target, __builtin_cpu_supports("avx2") ? "avx2" : "x86-64");
 #else
@@ -41,8 +44,9 @@ std::uint64_t bits_hash(const Eigen::VectorXd& v) {
 // preconditioner and the Fischer-Burmeister bounds (every kernel: both sweeps, the Arnoldi
 // iteration, the factorisation) end at the same U and x, to the bit, as with the baseline
 // (SSE2) code. The hashes were recorded by a build without clones (GCC 12.2, glibc 2.36, Debian
-// 12); a build for one CPU (HEXMPC_MARCH) may fuse multiply-adds and is not held to them.
-#ifndef HEXMPC_SINGLE_TARGET
+// 12); a build for one CPU (HEXMPC_MARCH) or with the FMA clone (HEXMPC_KERNEL_FMA) may fuse
+// multiply-adds and is not held to them.
+#if !defined(HEXMPC_SINGLE_TARGET) && !HEXMPC_KERNEL_FMA
 TEST(CpuDispatch, EveryCloneGivesTheBaselineBits) {
   const model::Airframe a;
   SolverSettings s;
