@@ -20,9 +20,12 @@ elapsed() { echo "$(( $(date +%s) - $1 )) s"; }
 if [ "$steps" = all ] || [ "$steps" = sanitize ]; then
   t0=$(date +%s)
   # -O1 instead of Debug's -O0: Eigen at -O0 under ASan is ~10x slower; NDEBUG stays off, so
-  # Eigen's and the standard library's assertions stay on.
+  # Eigen's and the standard library's assertions stay on. One copy of the kernels: the clones
+  # (src/solver/cpu_dispatch.hpp) are the same source, flattened twice, and under ASan that took
+  # src/io/method_cgmres.cpp from 182 s to 484 s to compile; the AVX2 clone gives the same bits
+  # as this copy (CpuDispatch.EveryCloneGivesTheBaselineBits, in the release build's tests).
   cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DHEXMPC_SANITIZE=ON \
-    -DHEXMPC_BUILD_BENCH=OFF
+    -DHEXMPC_BUILD_BENCH=OFF -DHEXMPC_KERNEL_CLONES=OFF
   cmake --build build-sanitize -j2
   echo "ci-sanitize: ASan+UBSan build: $(elapsed "$t0")"
 
