@@ -41,9 +41,7 @@ double BenchCell::mean() const {
 }
 double BenchCell::median_us_per_evaluation() const {
   if (us_per_evaluation.empty()) return NAN;
-  std::vector<double> v = us_per_evaluation;
-  std::sort(v.begin(), v.end());
-  return io::quantile_of_sorted(v, 0.5);
+  return io::quantile_of_sorted(us_per_evaluation, 0.5);
 }
 double BenchCell::max_unexplained_us() const {
   if (max_counted_us < 0.0) return NAN;
@@ -115,7 +113,10 @@ std::vector<BenchCell> run_bench(const std::vector<BenchCase>& cases, const Benc
       }
     }
   }
-  for (auto& c : cells) std::sort(c.us.begin(), c.us.end());
+  for (auto& c : cells) {
+    std::sort(c.us.begin(), c.us.end());
+    std::sort(c.us_per_evaluation.begin(), c.us_per_evaluation.end());
+  }
   for (std::size_t i = 0; i < cases.size(); ++i) {
     double med_q = NAN, med_e = NAN;
     for (std::size_t j = 0; j < nm; ++j) {

@@ -44,7 +44,7 @@ struct BenchCell {
   std::vector<double> us;  // timed updates, sorted [us]
   // The work of the timed updates (evaluations of F (13)), for what the tail is made of; empty
   // when a run did not count it.
-  std::vector<double> us_per_evaluation;  // each timed update's time / its evaluations [us]
+  std::vector<double> us_per_evaluation;  // each timed update's time / its evaluations [us], sorted
   double max_evaluations = std::nan("");  // the evaluations of the slowest counted update ...
   double max_counted_us = -1.0;           // ... and its time [us] (-1: none counted)
   std::vector<io::RunVerdict> statuses;
@@ -55,6 +55,7 @@ struct BenchCell {
   double mean() const;
   double quantile(double p) const;
   /// The median time per evaluation of F over the timed updates (NaN when not counted).
+  /// run_bench() sorts us and us_per_evaluation once, after the last run.
   double median_us_per_evaluation() const;
   /// The part of the slowest update's time its evaluations at that median do not explain: the
   /// machine's (preemption, interrupts, caches), not the method's work (NaN when not counted).

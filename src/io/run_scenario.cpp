@@ -109,9 +109,11 @@ RunReport run_scenario(const Scenario& s, const RunOptions& opt) {
   bool recovered = false;  // 4. judge
   const json recovery = judge_recovery(plan.judge, rep.record, recovered);
   rep.status = verdict(plan.judge, rep.record, recovered);
-  rep.update_us = update_times(*controller);
-  rep.update_work = update_work(*controller);
-  rep.summary = run_summary({plan, rep.record, *controller, rep.status, recovery, wall, rep.update_us});
+  const std::vector<sim::ControllerPhase> phases = controller->phases();  // its report, formed once
+  rep.update_us = update_times(phases);
+  rep.update_work = update_work(phases);
+  rep.summary =
+      run_summary({plan, rep.record, *controller, rep.status, recovery, wall, phases, rep.update_us});
   write_outputs(plan, *controller, opt, trace, rep);  // 5. write
   return rep;
 }

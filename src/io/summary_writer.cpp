@@ -30,52 +30,38 @@ json figures_json(const sim::Report& figures) {
   return out;
 }
 
-// The controller's figures: a single phase's at the top level; across a switch, every
-// phase under "phases" and the one flying at the end at the top level.
-json controller_json(const sim::Controller& controller, const ResolvedYawRate& yaw) {
-  json j = {{"name", controller.name()}};
-  if (yaw.enabled) {
-    j["yaw_rate_reference"] = {{"w3bar", yaw.w3bar},
-                               {"t_mid", yaw.t_mid},
-                               {"source", yaw.equilibrium.is_null() ? "scenario" : "equilibrium"}};
-    if (!yaw.equilibrium.is_null()) j["yaw_rate_reference"]["equilibrium"] = yaw.equilibrium;
-  }
-  const auto phases = controller.phases();
-  if (phases.size() == 1) {
-    j.update(figures_json(phases[0].figures));
-    return j;
-  }
+// One kind of the phases' figures (ControllerPhase::figures or ::timing) as the summary lays
+// them out: a single phase's at the top level; across a switch, every phase under "phases" (with
+// its name, from and to) and the one flying at the end at the top level.
+json phases_json(const std::vector<sim::ControllerPhase>& phases,
+                 sim::Report sim::ControllerPhase::*figures) {
+  if (phases.size() == 1) return figures_json(phases[0].*figures);
   json all = json::array();
   std::size_t flying = 0;
   for (std::size_t i = 0; i < phases.size(); ++i) {
     const auto& p = phases[i];
-    json phase = figures_json(p.figures);
+    json phase = figures_json(p.*figures);
     phase["name"] = p.name;
     phase["from"] = p.from ? json(*p.from) : json(nullptr);  // null: the run ended before this phase
     if (p.to) phase["to"] = *p.to;
     if (p.from) flying = i;
     all.push_back(phase);
   }
-  j.update(all[flying]);
+  json j = all[flying];
   j["phases"] = all;
   return j;
 }
 
-/// The controller's figures read off the clock (ControllerPhase::timing), as controller_json()
-/// lays out its other figures: those of the phase that flew last, and per phase with a switch.
-json controller_timing_json(const sim::Controller& controller) {
-  const auto phases = controller.phases();
-  if (phases.size() == 1) return figures_json(phases[0].timing);
-  json all = json::array(), flying;
-  for (const auto& p : phases) {
-    json phase = figures_json(p.timing);
-    phase["name"] = p.name;
-    if (p.from) flying = phase;
-    all.push_back(phase);
+// The controller object: its name, the yaw-rate reference and its phases' figures.
+json controller_json(const RunFacts& f, const ResolvedYawRate& yaw) {
+  json j = {{"name", f.controller.name()}};
+  if (yaw.enabled) {
+    j["yaw_rate_reference"] = {{"w3bar", yaw.w3bar},
+                               {"t_mid", yaw.t_mid},
+                               {"source", yaw.equilibrium.is_null() ? "scenario" : "equilibrium"}};
+    if (!yaw.equilibrium.is_null()) j["yaw_rate_reference"]["equilibrium"] = yaw.equilibrium;
   }
-  json j = flying.is_null() ? json::object() : flying;
-  j.erase("name");
-  j["phases"] = all;
+  j.update(phases_json(f.phases, &sim::ControllerPhase::figures));
   return j;
 }
 
@@ -164,17 +150,17 @@ json timing_statistics(std::vector<double> us) {
           {"clock", "steady_clock, update() only"}};
 }
 
-std::vector<double> update_times(const sim::Controller& controller) {
+std::vector<double> update_times(const std::vector<sim::ControllerPhase>& phases) {
   std::vector<double> us;
-  for (const auto& p : controller.phases()) {
+  for (const auto& p : phases) {
     if (p.update_us) us.insert(us.end(), p.update_us->begin(), p.update_us->end());
   }
   return us;
 }
 
-std::vector<std::int32_t> update_work(const sim::Controller& controller) {
+std::vector<std::int32_t> update_work(const std::vector<sim::ControllerPhase>& phases) {
   std::vector<std::int32_t> work;
-  for (const auto& p : controller.phases()) {
+  for (const auto& p : phases) {
     if (!p.update_us) continue;
     if (!p.update_work || p.update_work->size() != p.update_us->size()) return {};
     work.insert(work.end(), p.update_work->begin(), p.update_work->end());
@@ -223,9 +209,10 @@ json run_summary(const RunFacts& f) {
                 {"max_quaternion_norm_error", r.max_quaternion_norm_error},
                 {"final_quaternion_norm", r.final_state.segment<4>(9).norm()}};
   j["timing"] = {{"wall_s", f.wall_s}};
-  j["controller"] = controller_json(f.controller, plan.yaw);
+  j["controller"] = controller_json(f, plan.yaw);
   if (!f.update_us.empty()) j["timing"]["update_us"] = timing_statistics(f.update_us);
-  if (json t = controller_timing_json(f.controller); !t.empty()) j["timing"]["controller"] = t;
+  if (json t = phases_json(f.phases, &sim::ControllerPhase::timing); !t.empty())
+    j["timing"]["controller"] = t;
   if (plan.judge.in_flight) j["events"] = events_json(f);
   j["scenario"] = plan.output.scenario;
   j["scenario_file"] = plan.output.scenario_file;

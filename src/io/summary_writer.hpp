@@ -28,14 +28,15 @@ struct RunFacts {
   RunVerdict verdict;
   const nlohmann::json& recovery;  // judge_recovery()
   double wall_s;
-  const std::vector<double>& update_us;  // update_times(controller)
+  const std::vector<sim::ControllerPhase>& phases;  // controller.phases(), asked once
+  const std::vector<double>& update_us;             // update_times(phases)
 };
 
 /// Every per-update time of the controller's C/GMRES phases, in flight order [us].
-std::vector<double> update_times(const sim::Controller& controller);
+std::vector<double> update_times(const std::vector<sim::ControllerPhase>& phases);
 /// The work of each of those updates (ControllerPhase::update_work), in the same order; empty
 /// unless every timed phase counts it.
-std::vector<std::int32_t> update_work(const sim::Controller& controller);
+std::vector<std::int32_t> update_work(const std::vector<sim::ControllerPhase>& phases);
 
 /// The summary, without its "trace" section (the run adds it once the trace is committed).
 nlohmann::json run_summary(const RunFacts& facts);
