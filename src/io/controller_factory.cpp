@@ -151,8 +151,8 @@ VehiclePlan resolve_vehicle(const Scenario& s) {
   VehiclePlan plan;
   plan.plant = s.plant;
   // The true rotors' range: the plant's (the controller's bounds (18) are /airframe's).
-  plan.actuators = {s.failure.rotors,         s.plant.airframe.u_min, s.plant.airframe.u_max,
-                    s.failure.stopped_thrust, s.recovery.t_settle,    s.failure.time};
+  plan.actuators = {s.failure.events, s.plant.airframe.u_min, s.plant.airframe.u_max,
+                    s.failure.stopped_thrust, s.recovery.t_settle};
   plan.loop = s.simulation;
   if (has_in_flight_failure(s)) plan.loop.windows = failure_windows(s);
   plan.reference.position =
@@ -163,7 +163,7 @@ VehiclePlan resolve_vehicle(const Scenario& s) {
 }
 
 sim::Actuators build_actuators(const ActuatorSpec& a) {
-  return sim::Actuators(a.rotors, a.u_min, a.u_max, a.stopped, a.settle_time, a.failure_time);
+  return sim::Actuators(a.failures, a.u_min, a.u_max, a.stopped, a.settle_time);
 }
 
 sim::TraceSchema trace_schema(const ControllerPlan& controller, const sim::ClosedLoopSettings& loop,

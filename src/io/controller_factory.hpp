@@ -44,11 +44,10 @@ std::unique_ptr<sim::Controller> make_controller(const Scenario& s, const Resolv
 
 /// The true rotors' saturation and failure (sim::Actuators' arguments).
 struct ActuatorSpec {
-  model::RotorFailure rotors;
-  double u_min = 0.0, u_max = 0.0;  // the plant's range [N]
+  std::vector<sim::FailureEvent> failures;  // in time order
+  double u_min = 0.0, u_max = 0.0;          // the plant's range [N]
   sim::StoppedThrust stopped = sim::StoppedThrust::zero;
-  double settle_time = 0.0;   // saturation counted after it separately [s]
-  double failure_time = 0.0;  // the stopped rotors stop here [s]
+  double settle_time = 0.0;  // saturation counted after it separately [s]
 };
 
 /// What the controllers fly: the true vehicle, its actuators, the loop and where it starts.

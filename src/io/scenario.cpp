@@ -27,7 +27,13 @@ Scenario parse_scenario(const json& doc, const std::string& file, const std::fil
     s.plant = read_plant(ObjectReader(*p, file, "/plant"), s.airframe);
     s.plant_given = true;
   }
-  s.failure = read_failure(top.object("failure"), form);
+  if (const json* events = top.get("failures"); events && !events->is_null()) {
+    if (const json* one = top.get("failure"); one && !one->is_null())
+      top.fail("failures", "give either \"failure\" (one set of rotors) or \"failures\" (events), not both");
+    s.failure = read_failure_events(*events, file, s.plant.airframe.u_max);
+  } else {
+    s.failure = read_failure(top.object("failure"), form);
+  }
   s.initial_state = read_initial_state(top.object("initial_state"), form);
   s.controller = read_controller(top.object("controller"), s.airframe, s.failure, base_dir, form);
   s.cost = read_cost(top.object("cost"), s.airframe, s.failure);
@@ -37,6 +43,14 @@ Scenario parse_scenario(const json& doc, const std::string& file, const std::fil
   s.simulation.dt = s.controller.dt;
   if (s.controller.dt > s.simulation.duration) {
     throw InputError(file, "/controller/dt", "expected a sample period no longer than the duration");
+  }
+  for (std::size_t k = 0; s.failure.from_events && k < s.failure.events.size(); ++k) {
+    if (s.failure.events[k].time >= s.simulation.duration) {
+      throw InputError(file, "/failures/" + std::to_string(k) + "/time",
+                       "expected a time before the end of the run (/simulation/duration " +
+                           json(s.simulation.duration).dump() + " s), got " +
+                           json(s.failure.events[k].time).dump());
+    }
   }
   if (s.failure.time >= s.simulation.duration) {
     throw InputError(file, "/failure/time",

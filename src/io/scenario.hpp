@@ -14,6 +14,7 @@
 #include "model/named_enum.hpp"
 #include "model/rotors.hpp"
 #include "ocp/bound_formulations.hpp"
+#include "sim/actuators.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/registry.hpp"
 #include "solver/solver_settings.hpp"
@@ -23,11 +24,14 @@ namespace hexmpc::io {
 /// The most rotors a scenario may stop: the paper's cases stop 1 to 3 (Sec. 2.2).
 inline constexpr int kMaxStoppedRotors = 3;
 
+/// The failure: /failure (one set of rotors stopping at one time) or /failures (events, issue 27).
 struct FailureSection {
-  int paper_case = 0;  // 1..7 when named by "case", else 0
-  model::RotorFailure rotors;
+  int paper_case = 0;          // 1..7 when named by "case" (or, of events, when their stops equal it), else 0
+  model::RotorFailure rotors;  // the stopped rotors a controller told of the failure is designed for
   sim::StoppedThrust stopped_thrust = sim::StoppedThrust::zero;
-  double time = 0.0;  // [s] the rotors stop at this time; 0: stopped from the start (Sec. 4)
+  double time = 0.0;                      // [s] the (first) failure; 0: stopped from the start (Sec. 4)
+  std::vector<sim::FailureEvent> events;  // in time order; /failure gives one stop event
+  bool from_events = false;               // given as /failures
 };
 
 struct InitialStateSection {

@@ -1,5 +1,6 @@
 // The readers of the vehicle and its environment: /airframe, /plant, /failure, /initial_state and
 // /sensors (io/scenario_sections.hpp).
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -52,6 +53,39 @@ sim::SensorChannel read_channel(ObjectReader r, bool limits) {
   }
   r.finish();
   return c;
+}
+
+// A list of distinct rotor numbers 1..6 at `key` (required when `required`).
+std::vector<int> read_rotor_list(ObjectReader& r, const std::string& key, bool required = false) {
+  const json* s = r.get(key);
+  if (!s && required) r.fail(key, "expected a list of rotor numbers 1..6");
+  if (!s) return {};
+  if (!s->is_array()) r.fail(key, "expected a list of rotor numbers 1..6, got " + describe(*s));
+  std::vector<int> rotors;
+  for (std::size_t i = 0; i < s->size(); ++i) {
+    const json& v = (*s)[i];
+    const std::string p = r.child_path(key) + "/" + std::to_string(i);
+    if (!v.is_number_integer() && !v.is_number_unsigned())
+      throw InputError(r.file(), p, "expected a rotor number 1..6, got " + describe(v));
+    rotors.push_back(v.get<int>());
+  }
+  try {
+    (void)model::RotorFailure::stopped(rotors);  // 1..6, none twice
+  } catch (const ParameterError& e) {
+    throw InputError(r.file(), r.child_path(key) + e.field(), e.what());
+  }
+  return rotors;
+}
+
+void check_stopped_count(const ObjectReader& r, const std::string& key, const model::RotorFailure& rotors) {
+  if (const int n = 6 - rotors.working_count(); n > kMaxStoppedRotors) {
+    r.fail(key, "expected at most " + std::to_string(kMaxStoppedRotors) +
+                    " stopped rotors (the paper's failure cases stop 1 to 3, Sec. 2.2; the controllers "
+                    "are built and tested for those), got " +
+                    std::to_string(n) + ": " + rotors.describe() +
+                    ". `hexmpc equilibrium --stopped` tells whether any "
+                    "hover exists for a larger set");
+  }
 }
 
 }  // namespace
@@ -109,30 +143,12 @@ FailureSection read_failure(ObjectReader r, ReadForm form) {
   } else if (s) {
     if (!s->is_array())
       r.fail("stopped_rotors", "expected a list of rotor numbers 1..6, got " + describe(*s));
-    std::vector<int> rotors;
-    for (std::size_t i = 0; i < s->size(); ++i) {
-      const json& v = (*s)[i];
-      const std::string p = r.child_path("stopped_rotors") + "/" + std::to_string(i);
-      if (!v.is_number_integer() && !v.is_number_unsigned())
-        throw InputError(r.file(), p, "expected a rotor number 1..6, got " + describe(v));
-      rotors.push_back(v.get<int>());
-    }
-    try {
-      f.rotors = model::RotorFailure::stopped(rotors);
-    } catch (const ParameterError& e) {
-      throw InputError(r.file(), r.child_path("stopped_rotors") + e.field(), e.what());
-    }
+    f.rotors = model::RotorFailure::stopped(read_rotor_list(r, "stopped_rotors"));
   }
-  if (const int n = 6 - f.rotors.working_count(); n > kMaxStoppedRotors) {
-    r.fail("stopped_rotors",
-           "expected at most " + std::to_string(kMaxStoppedRotors) +
-               " stopped rotors (the paper's failure cases stop 1 to 3, Sec. 2.2; the controllers "
-               "are built and tested for those), got " +
-               std::to_string(n) + ": " + f.rotors.describe() +
-               ". `hexmpc equilibrium --stopped` tells whether any "
-               "hover exists for a larger set");
-  }
+  check_stopped_count(r, "stopped_rotors", f.rotors);
   read_fields(r, f, fields::kFailure);
+  if (f.rotors.working_count() < kRotorCount)
+    f.events = {sim::FailureEvent{f.time, f.rotors.stopped_rotors(), sim::FailureKind::stop, 0.0, 0.0}};
   if (form == ReadForm::resolved) {  // the echo of the rotors not stopped must agree
     const json* w = r.get("working_rotors");
     if (w && (!w->is_array() || w->get<std::vector<int>>() != f.rotors.working_rotors())) {
@@ -141,6 +157,64 @@ FailureSection read_failure(ObjectReader r, ReadForm form) {
     }
   }
   r.finish();
+  return f;
+}
+
+FailureSection read_failure_events(const json& list, const std::string& file, double u_max) {
+  const std::string path = "/failures";
+  if (!list.is_array() || list.empty())
+    throw InputError(file, path, "expected a non-empty list of failure events, got " + describe(list));
+  FailureSection f;
+  f.from_events = true;
+  std::vector<int> seen;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    ObjectReader r(list[k], file, path + "/" + std::to_string(k));
+    sim::FailureEvent e;
+    if (!r.has("time")) r.fail("time", "expected the event's time [s], a number >= 0");
+    e.time = r.non_negative("time", 0.0);  // before the end of the run: checked by parse_scenario
+    if (k > 0 && e.time < f.events.back().time) {
+      r.fail("time", "expected the events in time order: " + json(e.time).dump() + " s comes before the " +
+                         json(f.events.back().time).dump() + " s of /failures/" + std::to_string(k - 1));
+    }
+    e.rotors = read_rotor_list(r, "rotors", true);
+    if (e.rotors.empty()) r.fail("rotors", "expected at least one rotor");
+    for (int rotor : e.rotors) {
+      if (std::find(seen.begin(), seen.end(), rotor) != seen.end()) {
+        r.fail("rotors", "rotor " + std::to_string(rotor) +
+                             " fails in an earlier event already (a rotor fails once: give its final "
+                             "condition in one event)");
+      }
+      seen.push_back(rotor);
+    }
+    e.kind = r.named("kind", sim::FailureKind::stop, sim::kFailureKindNames);
+    if (e.kind == sim::FailureKind::efficiency) {
+      if (!r.has("efficiency"))
+        r.fail("efficiency", "expected the fraction of its command the rotor still gives, in [0, 1)");
+      e.efficiency = r.number("efficiency", 0.0);
+      if (!(e.efficiency >= 0.0 && e.efficiency < 1.0)) {
+        r.fail("efficiency",
+               "expected a number in [0, 1) (1 is a working rotor), got " + json(e.efficiency).dump());
+      }
+    } else if (r.has("efficiency")) {
+      r.fail("efficiency", "only an event of kind \"efficiency\" takes an efficiency");
+    }
+    if (e.kind == sim::FailureKind::stuck) {
+      if (!r.has("thrust")) r.fail("thrust", "expected the thrust the rotor is stuck at [N]");
+      e.thrust = r.number("thrust", 0.0);
+      if (!(e.thrust >= 0.0 && e.thrust <= u_max)) {
+        r.fail("thrust", "expected a thrust in [0, " + json(u_max).dump() + "] N (the plant's u_max), got " +
+                             json(e.thrust).dump());
+      }
+    } else if (r.has("thrust")) {
+      r.fail("thrust", "only an event of kind \"stuck\" takes a thrust");
+    }
+    r.finish();
+    f.events.push_back(e);
+    check_stopped_count(r, "rotors", sim::stopped_by(f.events));
+  }
+  f.rotors = sim::stopped_by(f.events);
+  f.paper_case = f.rotors.matching_paper_case();
+  f.time = f.events.front().time;
   return f;
 }
 

@@ -73,7 +73,20 @@ void vehicle(Table& t) {
       .key("/failure/stopped_rotors", "list of rotor numbers 1..6", "[]",
            "any other set of at most 3 rotors (the paper's cases stop 1-3; `hexmpc equilibrium --stopped` "
            "explores larger sets)")
-      .fields("/failure", fields::kFailure);
+      .fields("/failure", fields::kFailure)
+      .section(
+          "failures", "list of events or null", "none",
+          "issue 27: failures as events in time order, instead of `failure`; a rotor fails once, at most 3 "
+          "stop. The controller told of the failure is designed for the rotors they stop (a set equal to "
+          "a paper case takes its defaults)")
+      .key("/failures/K/time", "number >= 0, < duration", "-",
+           "when the event acts: from the first control sample at or after it [s]")
+      .key("/failures/K/rotors", "list of rotor numbers 1..6", "-", "the rotors it fails")
+      .key("/failures/K/kind", "\"stop\", \"efficiency\" or \"stuck\"", "\"stop\"",
+           "stop: no thrust; efficiency: the rotor gives `efficiency` times its clipped command; stuck: it "
+           "gives `thrust` whatever it is commanded")
+      .key("/failures/K/efficiency", "number in [0, 1)", "-", "kind efficiency only (0 counts as a stop)")
+      .key("/failures/K/thrust", "number in [0, /plant/u_max]", "-", "kind stuck only [N]");
 }
 
 void controllers(Table& t) {

@@ -14,6 +14,9 @@ model::AirframeParameters read_airframe(ObjectReader r);
 /// The true vehicle: the airframe's fields default to the controller's (/airframe).
 sim::PlantSettings read_plant(ObjectReader r, const model::AirframeParameters& model_airframe);
 FailureSection read_failure(ObjectReader r, ReadForm form);
+/// /failures (issue 27): events in time order, a rotor failing once, at most 3 stopped; a stuck
+/// thrust within [0, u_max]. Their times are checked against the duration by parse_scenario.
+FailureSection read_failure_events(const json& list, const std::string& file, double u_max);
 InitialStateSection read_initial_state(ObjectReader r, ReadForm form);
 /// Sec. 5.1. `section` absent or null: the controller sees the true state.
 sim::SensorSettings read_sensors(ObjectReader r, const json* section);

@@ -35,6 +35,17 @@ json failure_json(const FailureSection& f) {
   return j;
 }
 
+json failure_events_json(const FailureSection& f) {
+  json list = json::array();
+  for (const auto& e : f.events) {
+    json j = {{"time", e.time}, {"rotors", e.rotors}, {"kind", name_of(sim::kFailureKindNames, e.kind)}};
+    if (e.kind == sim::FailureKind::efficiency) j["efficiency"] = e.efficiency;
+    if (e.kind == sim::FailureKind::stuck) j["thrust"] = e.thrust;
+    list.push_back(j);
+  }
+  return list;
+}
+
 json initial_state_json(const InitialStateSection& s) {
   const auto& x = s.x;
   return {{"position", {x[0], x[1], x[2]}},
@@ -113,7 +124,10 @@ json resolved_json(const Scenario& s) {
   write_fields(j["airframe"], s.airframe, fields::kAirframe);
   j["airframe"]["inertia"] = inertia_json(s.airframe.inertia);
   if (s.plant_given) j["plant"] = plant_json(s.plant);
-  j["failure"] = failure_json(s.failure);
+  if (s.failure.from_events)
+    j["failures"] = failure_events_json(s.failure);
+  else
+    j["failure"] = failure_json(s.failure);
   j["initial_state"] = initial_state_json(s.initial_state);
   j["controller"] = controller_json(s.controller);
   j["cost"] = cost_json(s.cost);

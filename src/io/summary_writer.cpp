@@ -88,6 +88,7 @@ json events_json(const RunFacts& f) {
   ev["failure"] = {{"time", s.failure.time},
                    {"rotors", s.failure.rotors.stopped_rotors()},
                    {"stopped_thrust", name_of(sim::kStoppedThrustNames, s.failure.stopped_thrust)}};
+  if (s.failure.from_events) ev["failure"]["events"] = s.scenario.at("failures");
   json a = window_json(lost);
   const bool by_drop = !std::isnan(lost.altitude_drop_exceeded_t),
              by_tilt = !std::isnan(lost.tilt_exceeded_t);

@@ -1,8 +1,12 @@
 #pragma once
 // What the rotors really produce from a command: each working rotor saturated to its physical
 // range, stopped rotors 0 (Sec. 2.2) or held at u_min (the hardware experiment, Sec. 5.1). The
-// failure may happen in flight: before `failure_time` every rotor works.
+// failures are events in flight (issue 27): at its time an event stops its rotors, leaves them a
+// fraction of their command (a loss of efficiency), or holds them at one thrust (stuck). Before
+// the first event every rotor works.
 #include <algorithm>
+#include <array>
+#include <vector>
 
 #include "model/airframe.hpp"
 #include "model/named_enum.hpp"
@@ -15,62 +19,72 @@ enum class StoppedThrust { zero, u_min };
 inline constexpr NameTable<StoppedThrust, 2> kStoppedThrustNames{
     {{StoppedThrust::zero, "zero"}, {StoppedThrust::u_min, "u_min"}}};
 
+/// What a failure does to its rotors.
+enum class FailureKind {
+  stop,        // no thrust (or u_min, as /failure/stopped_thrust says)
+  efficiency,  // the rotor gives `efficiency` times its (clipped) command
+  stuck        // the rotor gives `thrust` whatever it is commanded
+};
+/// Their scenario names (/failures/K/kind).
+inline constexpr NameTable<FailureKind, 3> kFailureKindNames{
+    {{FailureKind::stop, "stop"}, {FailureKind::efficiency, "efficiency"}, {FailureKind::stuck, "stuck"}}};
+
+/// One failure in flight. It acts from the first control sample at or after `time`.
+struct FailureEvent {
+  double time = 0.0;        // [s]
+  std::vector<int> rotors;  // 1-based
+  FailureKind kind = FailureKind::stop;
+  double efficiency = 0.0;  // efficiency: the fraction of its command a rotor gives, in [0, 1)
+  double thrust = 0.0;      // stuck: the thrust it gives [N]
+};
+
+/// The rotors a list of events stops (kind stop, or an efficiency of 0): what a controller told
+/// of the failure is designed for.
+model::RotorFailure stopped_by(const std::vector<FailureEvent>& events);
+
 struct SaturationStats {
-  long saturated_samples = 0;  // samples in which at least one working rotor was clipped
-  double max_violation = 0.0;  // largest distance of a commanded thrust outside [u_min, u_max] [N]
-  int max_violation_rotor = 0; // 1-based, 0 when none
+  long saturated_samples = 0;   // samples in which at least one working rotor was clipped
+  double max_violation = 0.0;   // largest distance of a commanded thrust outside [u_min, u_max] [N]
+  int max_violation_rotor = 0;  // 1-based, 0 when none
   double max_violation_t = 0.0;
   double max_violation_after_settle = 0.0;  // the same, counting only samples at t >= settle_time
 };
 
 class Actuators {
  public:
+  /// Failures as events, in time order.
+  Actuators(std::vector<FailureEvent> events, double u_min, double u_max, StoppedThrust stopped,
+            double settle_time = 0.0);
+  /// One event: the rotors of `failure` stop at failure_time (Sec. 2.2 and 5).
   Actuators(const model::RotorFailure& failure, double u_min, double u_max, StoppedThrust stopped,
-            double settle_time = 0.0, double failure_time = 0.0)
-      : failure_(failure), u_min_(u_min), u_max_(u_max), stopped_(stopped), settle_time_(settle_time),
-        failure_time_(failure_time) {}
+            double settle_time = 0.0, double failure_time = 0.0);
 
-  /// Whether the failure has happened by sample time t (it acts from the first sample at or
-  /// after failure_time; the tolerance absorbs the rounding of sample times k * dt).
-  bool failed(double t) const { return t >= failure_time_ - 1e-9; }
+  /// Whether the first failure has happened by sample time t (it acts from the first sample at or
+  /// after its time; the tolerance absorbs the rounding of sample times k * dt).
+  bool failed(double t) const { return !events_.empty() && reached(events_.front().time, t); }
 
-  /// Applied thrusts for a command; updates the saturation statistics.
-  Thrusts apply(double t, const Thrusts& commanded) {
-    Thrusts applied;
-    bool clipped = false;
-    const bool failed_now = failed(t);
-    for (int r = 1; r <= kRotorCount; ++r) {
-      const int i = r - 1;
-      if (failed_now && failure_.is_stopped(r)) {
-        applied[i] = stopped_ == StoppedThrust::zero ? 0.0 : u_min_;
-        continue;
-      }
-      const double c = commanded[i];
-      applied[i] = std::clamp(c, u_min_, u_max_);
-      const double violation = std::max(u_min_ - c, c - u_max_);
-      if (violation > 0.0) {
-        clipped = true;
-        if (violation > stats_.max_violation) {
-          stats_.max_violation = violation;
-          stats_.max_violation_rotor = r;
-          stats_.max_violation_t = t;
-        }
-        if (t >= settle_time_) stats_.max_violation_after_settle = std::max(stats_.max_violation_after_settle, violation);
-      }
-    }
-    if (clipped) ++stats_.saturated_samples;
-    return applied;
-  }
+  /// Applied thrusts for a command; updates the saturation statistics. Call with increasing t.
+  Thrusts apply(double t, const Thrusts& commanded);
 
   const SaturationStats& saturation() const { return stats_; }
-  const model::RotorFailure& failure() const { return failure_; }
+  /// Every rotor an event stops, at whatever time.
+  const model::RotorFailure& failure() const { return stopped_set_; }
+  const std::vector<FailureEvent>& events() const { return events_; }
 
  private:
-  model::RotorFailure failure_;
+  static bool reached(double event_time, double t) { return t >= event_time - 1e-9; }
+  void advance_events(double t);
+
+  std::vector<FailureEvent> events_;
+  std::size_t next_event_ = 0;
+  model::RotorFailure stopped_set_;
   double u_min_, u_max_;
   StoppedThrust stopped_;
   double settle_time_;
-  double failure_time_;
+  // Each rotor's present condition: working, or as its event left it.
+  std::array<FailureKind, kRotorCount> kind_{};
+  std::array<bool, kRotorCount> failed_{};
+  std::array<double, kRotorCount> efficiency_{}, stuck_thrust_{};
   SaturationStats stats_;
 };
 

@@ -13,7 +13,8 @@ namespace hexmpc::test {
 namespace {
 
 io::Scenario read_back(const io::Scenario& s) {
-  return io::parse_scenario(s.resolved, s.source, std::filesystem::path(s.source).parent_path(), io::ReadForm::resolved);
+  return io::parse_scenario(s.resolved, s.source, std::filesystem::path(s.source).parent_path(),
+                            io::ReadForm::resolved);
 }
 
 TEST(ScenarioRoundTrip, EveryShippedConfigReadsBackToItself) {
@@ -36,11 +37,16 @@ TEST(ScenarioRoundTrip, OverridesAndSwitchByTimeReadBackToo) {
        {std::vector<std::string>{"/controller_switch={\"time\":5.5,\"alpha\":2}"},
         std::vector<std::string>{"/controller/model=euler", "/controller/bounds=fischer_burmeister"},
         std::vector<std::string>{"/sensors=null", "/initial_state/quaternion=[2,0,0,0]"},
-        std::vector<std::string>{"/plant={\"mass_scale\":1.1,\"inertia_scale\":0.8,\"arm_length\":0.22,"
-                                 "\"efficiency\":[1,1,0.7,1,1,1],\"rotor_time_constant\":0.02,\"thrust_rate_limit\":80,"
-                                 "\"quaternion_projection\":true,\"disturbance\":{\"force\":[0.5,0,0],"
-                                 "\"torque_noise_std\":0.01,\"correlation_time\":0.1,\"seed\":3}}",
-                                 "/sensors/body_rates/saturation=5.24", "/sensors/attitude/bias=[0.01,0,0]"}}) {
+        std::vector<std::string>{
+            "/plant={\"mass_scale\":1.1,\"inertia_scale\":0.8,\"arm_length\":0.22,"
+            "\"efficiency\":[1,1,0.7,1,1,1],\"rotor_time_constant\":0.02,\"thrust_rate_limit\":80,"
+            "\"quaternion_projection\":true,\"disturbance\":{\"force\":[0.5,0,0],"
+            "\"torque_noise_std\":0.01,\"correlation_time\":0.1,\"seed\":3}}",
+            "/sensors/body_rates/saturation=5.24", "/sensors/attitude/bias=[0.01,0,0]"},
+        std::vector<std::string>{"/failure=null",
+                                 "/failures=[{\"time\":5,\"rotors\":[6]},{\"time\":5,\"rotors\":[2],"
+                                 "\"kind\":\"efficiency\",\"efficiency\":0.5},{\"time\":6,\"rotors\":[4],"
+                                 "\"kind\":\"stuck\",\"thrust\":1.5}]"}}) {
     const io::Scenario a = io::load_scenario(fto, sets);
     EXPECT_EQ(read_back(a).resolved.dump(2), a.resolved.dump(2)) << sets[0];
   }

@@ -23,6 +23,46 @@ TEST(Actuators, AFailureInFlightStopsTheRotorFromItsTimeOn) {
   EXPECT_DOUBLE_EQ(zero.apply(5.5, cmd)[5], 0.0);
 }
 
+TEST(Actuators, EventsActFromTheirTimesEachAsItsKindSays) {
+  // Rotor 6 stops at 1 s, rotor 3 keeps 60% of its command from 2 s, rotor 1 is stuck at 1.5 N
+  // from 2 s: sequential and simultaneous events.
+  Actuators act({{1.0, {6}, FailureKind::stop, 0.0, 0.0},
+                 {2.0, {3}, FailureKind::efficiency, 0.6, 0.0},
+                 {2.0, {1}, FailureKind::stuck, 0.0, 1.5}},
+                0.1, 6.0, StoppedThrust::zero);
+  const Thrusts cmd = Thrusts::Constant(3.0);
+  EXPECT_FALSE(act.failed(0.999));
+  EXPECT_EQ(act.apply(0.999, cmd), cmd);
+  EXPECT_TRUE(act.failed(1.0));
+  Thrusts u = act.apply(1.0, cmd);
+  EXPECT_EQ(u[5], 0.0);
+  EXPECT_EQ(u[2], 3.0);
+  u = act.apply(2.0 - 1e-12, cmd);
+  EXPECT_DOUBLE_EQ(u[2], 0.6 * 3.0);
+  EXPECT_EQ(u[0], 1.5);
+  EXPECT_EQ(u[1], 3.0);
+  // A rotor that lost efficiency is clipped first (its command is what saturates), then scaled.
+  Thrusts high = cmd;
+  high[2] = 9.0;
+  EXPECT_DOUBLE_EQ(act.apply(3.0, high)[2], 0.6 * 6.0);
+  EXPECT_EQ(act.saturation().max_violation_rotor, 3);
+  // What a controller told of the failure is designed for: the stopped rotors only.
+  EXPECT_EQ(act.failure().stopped_rotors(), std::vector<int>({6}));
+  EXPECT_EQ(stopped_by({{0.0, {2}, FailureKind::efficiency, 0.0, 0.0}, {1.0, {4}, FailureKind::stop, 0, 0}})
+                .stopped_rotors(),
+            std::vector<int>({2, 4}));
+}
+
+TEST(Actuators, OneStopEventIsTheFailureOfOneSet) {
+  // The /failure form and the event it becomes give the same thrusts at every sample.
+  Actuators set(model::RotorFailure::stopped({2, 6}), 0.1, 6.0, StoppedThrust::u_min, 0.0, 0.5);
+  Actuators event({{0.5, {2, 6}, FailureKind::stop, 0.0, 0.0}}, 0.1, 6.0, StoppedThrust::u_min);
+  for (double t : {0.0, 0.4999999999, 0.5, 0.7}) {
+    const Thrusts cmd = Thrusts::Constant(2.0 + t);
+    EXPECT_EQ(set.apply(t, cmd), event.apply(t, cmd)) << t;
+  }
+}
+
 // A controller that commands a constant and logs a fixed column.
 struct Constant final : Controller {
   Thrusts u;
