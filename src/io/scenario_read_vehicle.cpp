@@ -269,6 +269,10 @@ sim::SensorSettings read_sensors(ObjectReader r, const json* section) {
   v.finish();
   s.attitude = read_channel(r.object("attitude"), true);
   s.body_rates = read_channel(r.object("body_rates"), true);
+  if (const json* a = r.get("accelerometer"); a && !a->is_null()) {
+    s.has_accelerometer = true;
+    s.accelerometer = read_channel(ObjectReader(*a, r.file(), r.child_path("accelerometer")), true);
+  }
   read_fields(r, s, fields::kSensors);
   r.finish();
   return s;

@@ -169,6 +169,15 @@ void sensors(Table& t) {
            "a gyro's full scale [rad/s] per body rate, e.g. 300 deg/s = 5.24 rad/s: a rate beyond it reads "
            "it. "
            "Applied after noise and bias")
+      .key("/sensors/accelerometer", "object or null", "none",
+           "issue 27: the specific force in body axes [m/s^2] for a failure detector (it does not enter the "
+           "state the controller sees): (e3 sum(T) + R^T f_ext) / m of the true vehicle just before each "
+           "sample, held over the accelerometer's own clock; its noise has a stream of its own. The trace gets "
+           "`acc_x`, `acc_y`, `acc_z`. The MPU-6000's noise density, 400 ug/sqrt(Hz), is 0.11 m/s^2 at 700 Hz")
+      .fields("/sensors/accelerometer", fields::kSensorChannel)
+      .fields("/sensors/accelerometer", fields::kSensorBias)
+      .key("/sensors/accelerometer/saturation", "number > 0", "none",
+           "the full scale [m/s^2] per axis (e.g. 16 g = 157 m/s^2). Applied after noise and bias")
       .fields("/sensors", fields::kSensors);
 }
 

@@ -110,6 +110,7 @@ json sensors_json(const sim::SensorSettings& n) {
             {"attitude", channel_json(n.attitude)},
             {"body_rates", channel_json(n.body_rates)}};
   write_fields(j["velocity"], n, fields::kSensorVelocity);
+  if (n.has_accelerometer) j["accelerometer"] = channel_json(n.accelerometer);
   write_fields(j, n, fields::kSensors);
   return j;
 }

@@ -53,6 +53,7 @@ struct SampleRow {
   const Thrusts& thrust;             // what the rotors produce at t
   const Thrusts& command;            // the controller's command
   const Controller::State* reading;  // the sensors' reading, when not ideal
+  const Vec3* specific_force;        // the accelerometer's reading, when there is one
   const Disturbances* disturbances;  // when active
 };
 
@@ -69,6 +70,9 @@ void write_row(TraceSink& trace, std::vector<double>& row, const SampleRow& samp
   for (int i = 0; i < kRotorCount; ++i) out.put(sample.command[i]);  // controller
   if (sample.reading) {
     for (int i = 0; i < 13; ++i) out.put((*sample.reading)[i]);  // sensors
+  }
+  if (sample.specific_force) {
+    for (int i = 0; i < 3; ++i) out.put((*sample.specific_force)[i]);
   }
   if (sample.disturbances) {
     for (int i = 0; i < 3; ++i) out.put(sample.disturbances->force()[i]);  // disturbances
@@ -123,11 +127,15 @@ RunRecord run_closed_loop(const PlantSettings& p, Actuators& actuators, Controll
   Disturbances disturbances(p.disturbance, s.dt);
   const long samples = sample_count(s);
   Controller::State x = x0;
+  // Just before t = 0 no rotor has been commanded: the external force alone.
+  Vec3 true_specific_force = s.sensors.has_accelerometer ? plant.specific_force(Thrusts::Zero(), disturbances.force())
+                                                         : Vec3::Zero();
   for (long k = 0; k <= samples; ++k) {
     const double t = sample_time(k, samples, s);
     rec.metrics.add(t, x);
     for (auto& w : rec.windows) w.add(t, x);
     const Controller::State& reading = sensors.measure(t, x);
+    const Vec3& specific_force = sensors.measure_specific_force(t, true_specific_force);
     const ControlOutput cmd = controller.control(t, reading);
     const Thrusts applied = actuators.apply(t, cmd.thrusts);  // the rotors' set-points
     const Thrusts thrust = plant.rotor_thrusts(applied);      // what they produce at t
@@ -136,7 +144,8 @@ RunRecord run_closed_loop(const PlantSettings& p, Actuators& actuators, Controll
     if (trace) {
       write_row(
           *trace, row,
-          {t, x, thrust, cmd.thrusts, log_reading ? &reading : nullptr, disturbed ? &disturbances : nullptr},
+          {t, x, thrust, cmd.thrusts, log_reading ? &reading : nullptr,
+           s.sensors.has_accelerometer ? &specific_force : nullptr, disturbed ? &disturbances : nullptr},
           controller);
     }
 
@@ -158,6 +167,7 @@ RunRecord run_closed_loop(const PlantSettings& p, Actuators& actuators, Controll
       break;
     }
     x = plant.state();
+    if (s.sensors.has_accelerometer) true_specific_force = plant.specific_force(applied, disturbances.force());
     rec.samples = k + 1;
   }
   rec.final_state = x;

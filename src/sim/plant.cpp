@@ -1,5 +1,7 @@
 #include "sim/plant.hpp"
 
+#include "model/attitude.hpp"
+
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -213,6 +215,11 @@ long CvodePlant::steps() const {
   long n = 0;
   CVodeGetNumSteps(impl_->mem, &n);
   return steps_before_reinit_ + n;
+}
+
+Vec3 CvodePlant::specific_force(const Thrusts& u, const Vec3& force) const {
+  const Mat3 R = model::rotation_matrix(x_.segment<4>(9));
+  return impl_->inverse_mass * (Vec3(0.0, 0.0, rotor_thrusts(u).sum()) + R.transpose() * force);
 }
 
 Thrusts CvodePlant::rotor_thrusts(const Thrusts& u) const {

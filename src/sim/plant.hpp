@@ -108,6 +108,12 @@ class CvodePlant {
   /// rotors spun up to their first set-point).
   Thrusts rotor_thrusts(const Thrusts& u) const;
 
+  /// The specific force an accelerometer fixed to the body reads at t() (issue 27): the
+  /// acceleration less gravity in body axes, (e3 sum(T) + R(q)^T force) / m of (8), with T the
+  /// rotors' thrusts under the set-points u (rotor_thrusts) and `force` the external force (world
+  /// frame). After advance(t, u, force) it is the value just before t, under the held inputs.
+  Vec3 specific_force(const Thrusts& u, const Vec3& force = Vec3::Zero()) const;
+
   double t() const { return t_; }
   const State& state() const { return x_; }
   /// The largest | |q| - 1 | at a sample boundary so far, before any projection: the drift of

@@ -53,14 +53,56 @@ double NormalNoise::operator()() {
 }
 
 Sensors::Sensors(const SensorSettings& settings, double dt)
-    : settings_(settings), dt_(dt), noise_(settings.seed) {
+    : settings_(settings), dt_(dt), noise_(settings.seed),
+      accelerometer_noise_(settings.seed ^ 0xA5C3E1F0D2B49687ULL) {
   double longest = dt;
   for (const SensorChannel* c : {&settings.position, &settings.attitude, &settings.body_rates}) {
     if (c->rate > 0.0) longest = std::max(longest, 1.0 / c->rate);
   }
+  if (settings.has_accelerometer && settings.accelerometer.rate > 0.0)
+    longest = std::max(longest, 1.0 / settings.accelerometer.rate);
   // Enough true states to reach back past the delay and two samples of the slowest channel.
   const auto capacity = static_cast<std::size_t>(std::ceil((settings.delay + 2.0 * longest) / dt)) + 4;
   history_.resize(settings.ideal ? 1 : capacity);
+  if (settings.has_accelerometer) force_history_.resize(capacity);
+}
+
+const Vec3& Sensors::measure_specific_force(double t, const Vec3& f) {
+  if (!settings_.has_accelerometer) return specific_force_;
+  const std::size_t cap = force_history_.size();
+  force_history_[force_head_] = {t, f};
+  force_head_ = (force_head_ + 1) % cap;
+  force_count_ = std::min(force_count_ + 1, cap);
+  const SensorChannel& c = settings_.accelerometer;
+  const long sample = latest_index(c, t);
+  if (sample < 0) {
+    if (accelerometer_index_ == -2) specific_force_ = f;  // before the first instant: the value at 0
+    accelerometer_index_ = -1;
+    return specific_force_;
+  }
+  if (sample <= accelerometer_index_) return specific_force_;
+  // The first kept control sample at or after the instant (1e-9: instants on a control sample).
+  const double s = sample_time(c, sample);
+  const Vec3* truth = &force_history_[(force_head_ + cap - 1) % cap].second;
+  for (std::size_t b = 1; b < force_count_; ++b) {
+    const auto& older = force_history_[(force_head_ + cap - 1 - b) % cap];
+    if (older.first < s - 1e-9) break;
+    truth = &older.second;
+  }
+  Vec3 n = Vec3::Zero();
+  if (c.noise_std > 0.0) {
+    n[0] = accelerometer_noise_();
+    n[1] = accelerometer_noise_();
+    n[2] = accelerometer_noise_();
+    n *= c.noise_std;
+  }
+  Vec3 v = *truth + n;
+  for (int i = 0; i < 3; ++i) {
+    v[i] = std::clamp(v[i] + c.bias[static_cast<std::size_t>(i)], -c.saturation, c.saturation);
+  }
+  specific_force_ = v;
+  accelerometer_index_ = sample;
+  return specific_force_;
 }
 
 long Sensors::latest_index(const SensorChannel& c, double t) const {

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "model/named_enum.hpp"
@@ -46,6 +47,11 @@ struct SensorSettings {
   double velocity_noise_std = 0.0;  // [m/s], true_state only (a difference carries the position noise)
   SensorChannel attitude;           // noise on roll, pitch and yaw [rad], before the conversion (A.7)
   SensorChannel body_rates;         // [rad/s]
+  /// An accelerometer (issue 27): the specific force in body axes [m/s^2], for a failure
+  /// detector; it does not enter the state reading. Its noise has a stream of its own, so adding
+  /// it changes no other channel's draws.
+  bool has_accelerometer = false;
+  SensorChannel accelerometer;
   double delay = 0.0;               // every reading is this old when the controller gets it [s]
   std::uint64_t seed = 1;           // of the noise; the same seed gives the same noise
 };
@@ -80,6 +86,13 @@ class Sensors {
   /// the state at t = 0, and a differenced velocity reads the initial velocity.
   const State& measure(double t, const State& x);
 
+  /// The accelerometer's reading at control sample t, from the true specific force just before t
+  /// (CvodePlant::specific_force under the inputs held over the sample that ends at t). Call once
+  /// per sample after measure(). A sample instant s of the accelerometer's clock reads the value
+  /// of the first control sample at or after s (the thrust is held over each sample); before the
+  /// first instant (t < delay) it reads the value at t = 0.
+  const Vec3& measure_specific_force(double t, const Vec3& f);
+
  private:
   struct Sample {
     double t;
@@ -106,6 +119,12 @@ class Sensors {
   double previous_position_t_ = 0.0;
   bool have_previous_position_ = false;
   State reading_ = State::Zero();
+  // The accelerometer's history of (t_k, f(t_k^-)), its own noise, its last instant and reading.
+  std::vector<std::pair<double, Vec3>> force_history_;
+  std::size_t force_head_ = 0, force_count_ = 0;
+  NormalNoise accelerometer_noise_;
+  long accelerometer_index_ = -2;
+  Vec3 specific_force_ = Vec3::Zero();
 };
 
 }  // namespace hexmpc::sim

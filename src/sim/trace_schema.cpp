@@ -60,7 +60,11 @@ TraceSchema rotor_columns() {
 
 TraceSchema sensor_columns(const SensorSettings& sensors) {
   if (sensors.ideal) return {};
-  return with_source(state_columns(), "sensors", "_meas");
+  TraceSchema c = with_source(state_columns(), "sensors", "_meas");
+  if (sensors.has_accelerometer) {
+    for (const char* n : {"acc_x", "acc_y", "acc_z"}) c.push_back({n, "m/s^2", "sensors"});
+  }
+  return c;
 }
 
 TraceSchema disturbance_columns(bool active) {

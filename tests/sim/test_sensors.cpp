@@ -3,6 +3,8 @@
 // reading while the trace logs both.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <set>
 
@@ -213,6 +215,42 @@ TEST(ClosedLoopSensing, TheControllerSeesOnlyTheReadingAndTheTraceLogsBoth) {
   // and the reading lags: at t = 0.2985 s it is still the altitude of t = 0.25 s.
   const auto& before_last = trace.rows[trace.rows.size() - 2];
   EXPECT_GT(before_last[3] - before_last[29 + 2], 0.005);
+}
+
+
+TEST(ClosedLoopSensing, TheAccelerometerReadsTheSpecificForceOfTheThrustHeldOverTheLastSample) {
+  // Six rotors at m g / 6 each: level hover, the specific force g along body z. Rotor 6 stops
+  // at 0.1 s: from the sample after it the reading is 5/6 g, and the tilt it causes leaves z.
+  const model::Airframe a;
+  Spy spy(a.hover_thrust_six());
+  Actuators act({{0.1, {6}, FailureKind::stop, 0.0, 0.0}}, a.u_min(), a.u_max(), StoppedThrust::zero);
+  ClosedLoopSettings cl;
+  cl.duration = 0.15;
+  cl.dt = 1e-3;
+  cl.sensors.ideal = false;
+  cl.sensors.has_accelerometer = true;
+  cl.sensors.accelerometer.rate = 500.0;  // every other control sample
+  State x0 = State::Zero();
+  x0[9] = 1;
+  MemoryTrace trace;
+  ASSERT_EQ(run_closed_loop(a, act, spy, x0, cl, {}, &trace).outcome.status, RunStatus::completed);
+  const auto col = [&](const std::string& n) {
+    return static_cast<std::size_t>(std::find(trace.columns.begin(), trace.columns.end(), n) - trace.columns.begin());
+  };
+  ASSERT_EQ(col("acc_x"), 29u + 13u);
+  ASSERT_EQ(col("acc_z"), 29u + 15u);
+  ASSERT_EQ(trace.columns.size(), 29u + 16u);
+  const double g = a.gravity();
+  EXPECT_EQ(trace.rows[0][col("acc_z")], 0.0);  // before t = 0 no rotor was commanded
+  EXPECT_NEAR(trace.rows[1][col("acc_z")], 0.0, 0.0);  // 1 ms is no 500 Hz instant: the 0 s value held
+  EXPECT_NEAR(trace.rows[2][col("acc_z")], g, 1e-12);
+  EXPECT_NEAR(trace.rows[99][col("acc_z")], g, 1e-12);
+  EXPECT_NEAR(trace.rows[100][col("acc_z")], g, 1e-12);  // the sample that ends at 0.1 s flew six rotors
+  EXPECT_NEAR(trace.rows[102][col("acc_z")], 5.0 / 6.0 * g, 1e-12);  // thrust along body z only
+  EXPECT_NEAR(trace.rows[102][col("acc_x")], 0.0, 1e-12);
+  // A body tilts under the lost rotor, yet the specific force stays along its z axis.
+  EXPECT_GT(std::abs(trace.rows.back()[col("wx")]) + std::abs(trace.rows.back()[col("wy")]), 0.01);
+  EXPECT_NEAR(trace.rows.back()[col("acc_z")], 5.0 / 6.0 * g, 1e-12);
 }
 
 }  // namespace
