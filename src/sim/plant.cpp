@@ -1,7 +1,5 @@
 #include "sim/plant.hpp"
 
-#include "model/attitude.hpp"
-
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -9,12 +7,13 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
-#include "model/errors.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
+
+#include "model/attitude.hpp"
+#include "model/errors.hpp"
 
 namespace hexmpc::sim {
 
@@ -29,15 +28,24 @@ std::string flag_name(int flag) {
 
 std::string explain(int flag) {
   switch (flag) {
-    case CV_TOO_MUCH_WORK: return "too many internal steps in one sample (raise simulation.integrator.max_steps)";
-    case CV_TOO_MUCH_ACC: return "the requested accuracy cannot be met (loosen rtol/atol)";
-    case CV_ERR_FAILURE: return "repeated error-test failures (the state is probably blowing up)";
-    case CV_CONV_FAILURE: return "repeated nonlinear-solver convergence failures";
-    case CV_RHSFUNC_FAIL: return "the state became non-finite";
-    case CV_FIRST_RHSFUNC_ERR: return "the state is non-finite at the start of the sample";
-    case CV_ILL_INPUT: return "an illegal input to CVODE";
-    case CV_MEM_FAIL: return "memory allocation failed";
-    default: return "CVODE failed";
+    case CV_TOO_MUCH_WORK:
+      return "too many internal steps in one sample (raise simulation.integrator.max_steps)";
+    case CV_TOO_MUCH_ACC:
+      return "the requested accuracy cannot be met (loosen rtol/atol)";
+    case CV_ERR_FAILURE:
+      return "repeated error-test failures (the state is probably blowing up)";
+    case CV_CONV_FAILURE:
+      return "repeated nonlinear-solver convergence failures";
+    case CV_RHSFUNC_FAIL:
+      return "the state became non-finite";
+    case CV_FIRST_RHSFUNC_ERR:
+      return "the state is non-finite at the start of the sample";
+    case CV_ILL_INPUT:
+      return "an illegal input to CVODE";
+    case CV_MEM_FAIL:
+      return "memory allocation failed";
+    default:
+      return "CVODE failed";
   }
 }
 
@@ -82,7 +90,8 @@ struct CvodePlant::Impl {
     double* dy = N_VGetArrayPointer(ydot);
     Eigen::Map<const State> x(y);
     if (!x.allFinite()) return -1;
-    const Thrusts thrust = self->lag ? Thrusts(Eigen::Map<const Thrusts>(y + model::QuaternionModel::nx)) : self->set;
+    const Thrusts thrust =
+        self->lag ? Thrusts(Eigen::Map<const Thrusts>(y + model::QuaternionModel::nx)) : self->set;
     State out;
     self->model.f(x, thrust, out);
     if (self->disturbed) {
@@ -106,7 +115,8 @@ struct CvodePlant::Impl {
   }
 
   void check(int flag, const char* what) {
-    if (flag < 0) throw IntegratorError(flag, flag_name(flag), 0.0, std::string("CVODE set-up failed in ") + what);
+    if (flag < 0)
+      throw IntegratorError(flag, flag_name(flag), 0.0, std::string("CVODE set-up failed in ") + what);
   }
 
   ~Impl() {
@@ -120,7 +130,9 @@ struct CvodePlant::Impl {
 };
 
 bool DisturbanceSettings::active() const {
-  const auto nonzero = [](const std::array<double, 3>& v) { return v[0] != 0.0 || v[1] != 0.0 || v[2] != 0.0; };
+  const auto nonzero = [](const std::array<double, 3>& v) {
+    return v[0] != 0.0 || v[1] != 0.0 || v[2] != 0.0;
+  };
   return nonzero(force) || nonzero(torque) || force_noise_std > 0.0 || torque_noise_std > 0.0;
 }
 
@@ -138,7 +150,8 @@ model::AirframeParameters PlantSettings::true_airframe() const {
 }
 
 void validate(const PlantSettings& p) {
-  if (!(std::isfinite(p.mass_scale) && p.mass_scale > 0.0)) throw ParameterError("/mass_scale", "expected a scale > 0");
+  if (!(std::isfinite(p.mass_scale) && p.mass_scale > 0.0))
+    throw ParameterError("/mass_scale", "expected a scale > 0");
   if (!(std::isfinite(p.inertia_scale) && p.inertia_scale > 0.0)) {
     throw ParameterError("/inertia_scale", "expected a scale > 0");
   }
@@ -159,7 +172,8 @@ void validate(const PlantSettings& p) {
     throw ParameterError("/thrust_rate_limit", "expected a rate limit >= 0 [N/s] (0: none)");
   }
   if (r.rate_limit > 0.0 && r.time_constant == 0.0) {
-    throw ParameterError("/thrust_rate_limit", "a thrust rate limit needs a rotor lag: give /plant/rotor_time_constant > 0");
+    throw ParameterError("/thrust_rate_limit",
+                         "a thrust rate limit needs a rotor lag: give /plant/rotor_time_constant > 0");
   }
   const DisturbanceSettings& d = p.disturbance;
   for (double v : {d.force[0], d.force[1], d.force[2], d.torque[0], d.torque[1], d.torque[2]}) {
@@ -176,7 +190,8 @@ void validate(const PlantSettings& p) {
   }
 }
 
-CvodePlant::CvodePlant(const model::Airframe& airframe, const IntegratorSettings& s, double t0, const State& x0)
+CvodePlant::CvodePlant(const model::Airframe& airframe, const IntegratorSettings& s, double t0,
+                       const State& x0)
     : CvodePlant(PlantSettings::ideal(airframe.parameters()), s, t0, x0) {}
 
 CvodePlant::CvodePlant(const PlantSettings& plant, const IntegratorSettings& s, double t0, const State& x0)
@@ -224,7 +239,8 @@ Vec3 CvodePlant::specific_force(const Thrusts& u, const Vec3& force) const {
 
 Thrusts CvodePlant::rotor_thrusts(const Thrusts& u) const {
   const Impl& m = *impl_;
-  if (m.lag && m.started) return Eigen::Map<const Thrusts>(N_VGetArrayPointer(m.y) + model::QuaternionModel::nx);
+  if (m.lag && m.started)
+    return Eigen::Map<const Thrusts>(N_VGetArrayPointer(m.y) + model::QuaternionModel::nx);
   return m.efficiency.cwiseProduct(u);
 }
 

@@ -53,9 +53,9 @@ struct DisturbanceSettings {
 
 /// The true vehicle.
 struct PlantSettings {
-  model::AirframeParameters airframe;       // its Table 4 parameters (default: the controller's)
-  double mass_scale = 1.0;     // the true mass is mass_scale * airframe.mass
-  double inertia_scale = 1.0;  // the true inertia is inertia_scale * airframe.inertia
+  model::AirframeParameters airframe;                  // its Table 4 parameters (default: the controller's)
+  double mass_scale = 1.0;                             // the true mass is mass_scale * airframe.mass
+  double inertia_scale = 1.0;                          // the true inertia is inertia_scale * airframe.inertia
   std::array<double, 6> efficiency{1, 1, 1, 1, 1, 1};  // thrust per commanded thrust, in (0, 1]
   RotorDynamics rotors;
   DisturbanceSettings disturbance;
@@ -101,7 +101,8 @@ class CvodePlant {
   /// Integrates from t() to t_next with the rotor set-points u (the actuators' output) held
   /// constant, and the external force (world frame) and torque (body frame). Throws
   /// IntegratorError.
-  void advance(double t_next, const Thrusts& u, const Vec3& force = Vec3::Zero(), const Vec3& torque = Vec3::Zero());
+  void advance(double t_next, const Thrusts& u, const Vec3& force = Vec3::Zero(),
+               const Vec3& torque = Vec3::Zero());
 
   /// The thrusts the rotors produce at t() when given the set-points u: efficiency * u at once
   /// without a lag; with a lag, the lag's state (before the first sample: efficiency * u, the
@@ -119,7 +120,7 @@ class CvodePlant {
   /// The largest | |q| - 1 | at a sample boundary so far, before any projection: the drift of
   /// one sample with quaternion_projection, the accumulated drift without.
   double max_quaternion_norm_error() const { return max_norm_error_; }
-  long steps() const;         // CVODE's internal steps so far, over every reinitialisation
+  long steps() const;  // CVODE's internal steps so far, over every reinitialisation
   long reinitialisations() const { return reinits_; }
 
  private:

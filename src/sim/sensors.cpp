@@ -53,7 +53,9 @@ double NormalNoise::operator()() {
 }
 
 Sensors::Sensors(const SensorSettings& settings, double dt)
-    : settings_(settings), dt_(dt), noise_(settings.seed),
+    : settings_(settings),
+      dt_(dt),
+      noise_(settings.seed),
       accelerometer_noise_(settings.seed ^ 0xA5C3E1F0D2B49687ULL) {
   double longest = dt;
   for (const SensorChannel* c : {&settings.position, &settings.attitude, &settings.body_rates}) {

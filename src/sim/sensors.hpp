@@ -52,8 +52,8 @@ struct SensorSettings {
   /// it changes no other channel's draws.
   bool has_accelerometer = false;
   SensorChannel accelerometer;
-  double delay = 0.0;               // every reading is this old when the controller gets it [s]
-  std::uint64_t seed = 1;           // of the noise; the same seed gives the same noise
+  double delay = 0.0;      // every reading is this old when the controller gets it [s]
+  std::uint64_t seed = 1;  // of the noise; the same seed gives the same noise
 };
 
 /// Deterministic normal deviates: splitmix64-seeded xoshiro256** and the Box-Muller transform,

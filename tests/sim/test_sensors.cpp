@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-
 #include <cmath>
 #include <set>
 
@@ -217,7 +216,6 @@ TEST(ClosedLoopSensing, TheControllerSeesOnlyTheReadingAndTheTraceLogsBoth) {
   EXPECT_GT(before_last[3] - before_last[29 + 2], 0.005);
 }
 
-
 TEST(ClosedLoopSensing, TheAccelerometerReadsTheSpecificForceOfTheThrustHeldOverTheLastSample) {
   // Six rotors at m g / 6 each: level hover, the specific force g along body z. Rotor 6 stops
   // at 0.1 s: from the sample after it the reading is 5/6 g, and the tilt it causes leaves z.
@@ -235,13 +233,14 @@ TEST(ClosedLoopSensing, TheAccelerometerReadsTheSpecificForceOfTheThrustHeldOver
   MemoryTrace trace;
   ASSERT_EQ(run_closed_loop(a, act, spy, x0, cl, {}, &trace).outcome.status, RunStatus::completed);
   const auto col = [&](const std::string& n) {
-    return static_cast<std::size_t>(std::find(trace.columns.begin(), trace.columns.end(), n) - trace.columns.begin());
+    return static_cast<std::size_t>(std::find(trace.columns.begin(), trace.columns.end(), n) -
+                                    trace.columns.begin());
   };
   ASSERT_EQ(col("acc_x"), 29u + 13u);
   ASSERT_EQ(col("acc_z"), 29u + 15u);
   ASSERT_EQ(trace.columns.size(), 29u + 16u);
   const double g = a.gravity();
-  EXPECT_EQ(trace.rows[0][col("acc_z")], 0.0);  // before t = 0 no rotor was commanded
+  EXPECT_EQ(trace.rows[0][col("acc_z")], 0.0);         // before t = 0 no rotor was commanded
   EXPECT_NEAR(trace.rows[1][col("acc_z")], 0.0, 0.0);  // 1 ms is no 500 Hz instant: the 0 s value held
   EXPECT_NEAR(trace.rows[2][col("acc_z")], g, 1e-12);
   EXPECT_NEAR(trace.rows[99][col("acc_z")], g, 1e-12);
