@@ -26,6 +26,14 @@ std::string pick(const json& j, const char* pointer) {
   if (v.is_number()) return v.dump();
   if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
   if (v.is_string()) return v.get<std::string>();
+  if (v.is_array()) {  // a list of integers (rotor numbers) as "2 6"
+    std::string out;
+    for (const auto& e : v) {
+      if (!e.is_number_integer()) return "";
+      out += (out.empty() ? "" : " ") + e.dump();
+    }
+    return out;
+  }
   return "";
 }
 
@@ -72,6 +80,16 @@ const std::vector<Metric>& metrics() {
       {"hold_max_vertical_error", "/events/hold/max_vertical_error"},
       {"hold_max_horizontal_error", "/events/hold/max_horizontal_error"},
       {"held", "/events/hold/held"},
+      // A failure detector (issue 27): empty without one.
+      {"detected", "/detection/detected"},
+      {"detection_t", "/detection/first_isolation_t"},
+      {"detection_delay", "/detection/first_delay"},
+      {"detected_stopped_rotors", "/detection/stopped_rotors"},
+      {"detection_correct", "/detection/all_correct"},
+      {"detection_isolations", "/detection/isolation_count"},
+      {"detection_false_alarms", "/detection/false_alarms"},
+      {"detection_alarms", "/detection/alarm_count"},
+      {"detection_max_statistic", "/detection/max_statistic"},
       {"wall_s", "/timing/wall_s"},
       {"update_us_median", "/timing/update_us/median"},
       {"update_us_p99", "/timing/update_us/p99"},

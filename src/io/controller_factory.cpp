@@ -4,6 +4,7 @@
 
 #include "io/errors.hpp"
 #include "io/recovery_judge.hpp"
+#include "io/scenario_sections.hpp"
 #include "model/errors.hpp"
 
 namespace hexmpc::io {
@@ -111,9 +112,44 @@ std::vector<std::string> feasibility_warnings(const Scenario& s) {
   return feasibility_warnings(s, failure_equilibrium(s));
 }
 
+namespace {
+
+/// The controller for a set of stopped rotors a detector isolated: /cost's when it is the set /cost
+/// is designed for, else that set's defaults (Tables 1-3 for a paper case; the rule of /cost's
+/// documentation for any other set). A yaw-rate reference that needs an Appendix B solution the
+/// solver cannot find is left out (the controller then holds the yaw rate at 0).
+ControllerSpec isolated_set_spec(const Scenario& s, const ResolvedYawRate& yaw,
+                                 const model::RotorFailure& rotors) {
+  const double alpha = s.detector.alpha;
+  if (rotors.stopped_rotors() == s.failure.rotors.stopped_rotors())
+    return controller_spec(s, s.cost, rotors, yaw, "/controller", alpha);
+  FailureSection f;
+  f.rotors = rotors;
+  f.paper_case = rotors.matching_paper_case();
+  const CostSection cost =
+      sections::read_cost(ObjectReader(json::object(), s.source, "/cost"), s.airframe, f);
+  ResolvedYawRate y;
+  try {
+    y = resolve(s, cost.yaw_rate, rotors, nullptr);
+  } catch (const InputError&) {
+    y = ResolvedYawRate{};
+  }
+  return controller_spec(s, cost, rotors, y, "/controller", alpha);
+}
+
+}  // namespace
+
 ControllerPlan plan_controllers(const Scenario& s, const ResolvedYawRate& yaw) {
   ControllerPlan plan;
   const double alpha = s.controller.cgmres.solver.alpha;
+  if (s.detector.enabled) {
+    plan.detector = DetectorPlan{s.airframe, s.detector.wrench, s.controller.dt, {}};
+    if (s.nominal_cost) {
+      plan.detector->spec_for = [s, yaw](const model::RotorFailure& rotors) {
+        return isolated_set_spec(s, yaw, rotors);
+      };
+    }
+  }
   if (!s.nominal_cost) {
     plan.primary = controller_spec(s, s.cost, s.failure.rotors, yaw, "/controller", alpha);
     return plan;

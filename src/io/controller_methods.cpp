@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "sim/reconfiguring_controller.hpp"
 #include "sim/switching_controller.hpp"
 
 namespace hexmpc::io {
@@ -15,6 +16,19 @@ const ControllerMethod& controller_method(ControllerType type) {
 
 std::unique_ptr<sim::Controller> build_controller(const ControllerPlan& plan) {
   const auto make = [](const ControllerSpec& spec) { return controller_method(spec.type).make(spec); };
+  if (plan.detector) {
+    // Issue 27: the first controller flies until the detector isolates; then the isolated set's.
+    const DetectorPlan& d = *plan.detector;
+    sim::ReconfiguringController::Builder build;
+    if (d.spec_for) {
+      build = [make, spec_for = d.spec_for](const sim::Isolation& iso) {
+        return make(spec_for(iso.stopped));
+      };
+    }
+    return std::make_unique<sim::ReconfiguringController>(
+        make(plan.nominal ? *plan.nominal : plan.primary),
+        std::make_unique<sim::WrenchDetector>(model::Airframe(d.model), d.settings, d.dt), std::move(build));
+  }
   if (!plan.nominal) return make(plan.primary);
   // Sec. 5: the six-rotor controller flies first (NO: throughout; FTO: until the switch).
   auto nominal = make(*plan.nominal);
@@ -29,6 +43,10 @@ sim::TraceSchema controller_trace_columns(const ControllerPlan& plan) {
   const ControllerSpec& first = plan.nominal ? *plan.nominal : plan.primary;
   sim::TraceSchema columns = controller_method(first.type).trace_columns(first);
   if (plan.nominal && plan.switch_time) columns.push_back(sim::SwitchingController::switch_column());
+  if (plan.detector) {
+    columns.push_back(sim::SwitchingController::switch_column());
+    for (auto& c : sim::WrenchDetector::columns()) columns.push_back(c);
+  }
   return columns;
 }
 
@@ -36,6 +54,10 @@ double controller_memory_bytes(const ControllerPlan& plan) {
   const auto bytes = [](const ControllerSpec& spec) {
     return controller_method(spec.type).memory_bytes(spec);
   };
+  if (plan.detector && plan.nominal && plan.detector->spec_for) {
+    // The nominal controller and one for each isolation (at most three stopped rotors, so three).
+    return bytes(*plan.nominal) + 3.0 * bytes(plan.primary);
+  }
   if (!plan.nominal) return bytes(plan.primary);
   if (!plan.switch_time) return bytes(*plan.nominal);  // NO: the nominal controller alone
   return bytes(*plan.nominal) + bytes(plan.primary);   // both controllers of a switch exist for the whole run

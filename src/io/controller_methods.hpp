@@ -6,6 +6,7 @@
 // the run, the nominal controller and the switch of Sec. 5, the judge, the resource limits and the
 // Python module ask this table, never a method's type.
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -17,6 +18,7 @@
 #include "ocp/cost_weights.hpp"
 #include "sim/controller.hpp"
 #include "sim/trace_schema.hpp"
+#include "sim/wrench_detector.hpp"
 
 namespace hexmpc::io {
 
@@ -86,10 +88,20 @@ const ControllerMethod& controller_method(ControllerType type);
 
 /// What flies: one controller, or (Sec. 5) a six-rotor nominal controller first and, with a
 /// switch, the controller designed for the failure from `switch_time` on.
+/// A failure detector and what its isolations fly (issue 27).
+struct DetectorPlan {
+  model::AirframeParameters model;  // the controller's model of the vehicle
+  sim::WrenchDetectorSettings settings;
+  double dt = 1e-3;
+  /// The controller for an isolated set of stopped rotors; empty: the detector only watches.
+  std::function<ControllerSpec(const model::RotorFailure&)> spec_for;
+};
+
 struct ControllerPlan {
   ControllerSpec primary;                 // the controller designed for the failure
   std::optional<ControllerSpec> nominal;  // flies first (NO: throughout)
   std::optional<double> switch_time;      // FTO: when `primary` takes over from `nominal`
+  std::optional<DetectorPlan> detector;   // reconfigures on isolation instead of a switch time
 };
 
 /// Builds the plan's controller (a sim::SwitchingController across a switch).

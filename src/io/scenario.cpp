@@ -62,6 +62,7 @@ Scenario parse_scenario(const json& doc, const std::string& file, const std::fil
   if (const json* w = top.get("controller_switch"); w && !w->is_null())
     read_controller_switch(*w, file, form, s);
   s.simulation.sensors = read_sensors(top.object("sensors"), top.get("sensors"));
+  if (const json* d = top.get("detector"); d && !d->is_null()) read_detector(*d, file, s);
   ObjectReader out = top.object("output");
   read_fields(out, s.output, fields::kOutput);
   out.finish();

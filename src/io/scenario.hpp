@@ -17,6 +17,7 @@
 #include "sim/actuators.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/registry.hpp"
+#include "sim/wrench_detector.hpp"
 #include "solver/solver_settings.hpp"
 
 namespace hexmpc::io {
@@ -90,6 +91,19 @@ struct ControllerSwitch {
   double alpha = 0.5;    // horizon growth (16) of the controller switched to (default: /controller/alpha)
 };
 
+/// A failure detector (issue 27): it watches the sensors (it needs /sensors/accelerometer) and,
+/// with a nominal controller flying first, its isolation reconfigures the controller to the
+/// rotors it isolated (in place of /controller_switch). Without a nominal controller it only
+/// watches: its statistics, alarms and isolations are reported.
+enum class DetectorType { wrench };
+inline constexpr NameTable<DetectorType, 1> kDetectorTypeNames{{{DetectorType::wrench, "wrench"}}};
+struct DetectorSection {
+  bool enabled = false;
+  DetectorType type = DetectorType::wrench;
+  sim::WrenchDetectorSettings wrench;
+  double alpha = 0.5;  // horizon growth (16) of a controller an isolation starts (default: /controller/alpha)
+};
+
 struct OutputSection {
   bool trace = true;
   int trace_every = 1;  // write every k-th sample (the last sample is always written)
@@ -109,6 +123,7 @@ struct Scenario {
   std::optional<CostSection> nominal_cost;  // a six-rotor controller flying first (Sec. 5)
   ControllerSwitch controller_switch;
   sim::ClosedLoopSettings simulation;  // includes the sensors (Sec. 5.1)
+  DetectorSection detector;
   RecoveryCriteria recovery;
   FailureResponseCriteria failure_response;
   OutputSection output;

@@ -233,6 +233,37 @@ inline const std::array kDisturbance{
 };
 
 /// /output.
+/// /detector (issue 27), beside its type.
+inline const std::array kWrenchDetector{
+    field<&sim::WrenchDetectorSettings::threshold>("threshold", Range::positive, 0, 0,
+                                                   "the statistic g above which it raises an alarm"),
+    field<&sim::WrenchDetectorSettings::persistence>(
+        "persistence", Range::non_negative, 0, 0, "g above the threshold this long before it isolates [s]"),
+    field<&sim::WrenchDetectorSettings::observer_gain>("observer_gain", Range::positive, 0, 0,
+                                                       "K [1/s] of the residuals: the momentum observer of "
+                                                       "(6) for the torque, a first-order filter of m a_z - "
+                                                       "sum(u) for the thrust"),
+    field<&sim::WrenchDetectorSettings::thrust_scale>("thrust_scale", Range::positive, 0, 0,
+                                                      "the thrust residual that counts 1 in g [N]"),
+    field<&sim::WrenchDetectorSettings::torque_scale>("torque_scale", Range::positive, 0, 0,
+                                                      "the torque residual that counts 1 in g [N m]"),
+    field<&sim::WrenchDetectorSettings::rotor_time_constant>(
+        "rotor_time_constant", Range::non_negative, 0, 0,
+        "the detector's own model of a rotor lag [s] (0: none); the true vehicle's /plant is hidden from it"),
+    field<&sim::WrenchDetectorSettings::stop_below>("stop_below", Range::non_negative, 0, 0,
+                                                    "an isolated efficiency below this counts as a stop"),
+    field<&sim::WrenchDetectorSettings::misfit_floor>(
+        "misfit_floor", Range::non_negative, 0, 0,
+        "isolation takes the fewest rotors whose best set leaves at most this misfit (in units of the "
+        "statistic; "
+        "of the order of a healthy flight's statistic)"),
+    field<&sim::WrenchDetectorSettings::hypothesis_margin>(
+        "hypothesis_margin", Range::positive, 0, 0,
+        "when no set fits within the floor, a set of more rotors is isolated only when its misfit is this "
+        "many "
+        "times smaller than the best set of fewer (>= 1)"),
+};
+
 inline const std::array kOutput{
     field<&OutputSection::trace>("trace", Range::any, 0, 0, "write `trace.csv`"),
     field<&OutputSection::trace_every>("trace_every", Range::integer, 1, 1000000000L,

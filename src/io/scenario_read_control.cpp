@@ -8,6 +8,7 @@
 #include "io/paper_tables.hpp"
 #include "io/scenario_fields.hpp"
 #include "io/scenario_sections.hpp"
+#include "model/errors.hpp"
 
 namespace hexmpc::io::sections {
 
@@ -177,6 +178,32 @@ void read_controller_switch(const json& section, const std::string& file, ReadFo
                                       std::to_string(s.simulation.duration) + " s)");
   }
   wr.finish();
+}
+
+void read_detector(const json& section, const std::string& file, Scenario& s) {
+  ObjectReader r(section, file, "/detector");
+  DetectorSection& d = s.detector;
+  d.enabled = true;
+  d.type = r.named("type", DetectorType::wrench, kDetectorTypeNames);
+  read_fields(r, d.wrench, fields::kWrenchDetector);
+  d.alpha = r.positive("alpha", s.controller.cgmres.solver.alpha);
+  r.finish();
+  try {
+    sim::validate(d.wrench);
+  } catch (const ParameterError& e) {
+    throw InputError(file, "/detector" + e.field(), e.what());
+  }
+  if (!s.simulation.sensors.has_accelerometer) {
+    throw InputError(file, "/detector",
+                     "the wrench detector compares the thrust with the specific force: it needs "
+                     "/sensors/accelerometer (e.g. {\"rate\": 700})");
+  }
+  if (s.controller_switch.enabled) {
+    throw InputError(
+        file, "/controller_switch",
+        "with a /detector the detection decides the switch: give /controller_switch or /detector, "
+        "not both");
+  }
 }
 
 }  // namespace hexmpc::io::sections

@@ -110,6 +110,20 @@ void controllers(Table& t) {
            "horizon growth (16) of the controller switched to: it starts as Algorithm 1 does at t = 0 "
            "(Newton on "
            "(17) at the state it is shown at the switch), its horizon T growing from 0 at this rate")
+      .section(
+          "detector", "object or null", "none",
+          "issue 27: a rotor-failure detector that sees only what the controller sees (the sensors, the "
+          "commands, the controller's model). With `nominal_controller` it decides the switch: at each "
+          "isolation the controller for the isolated rotors takes over (`/cost`'s when they are the rotors "
+          "`/failure` or `/failures` stop, else that set's defaults), in place of `controller_switch`. "
+          "Without one it only watches. Needs `/sensors/accelerometer`. The summary's `detection` and the "
+          "trace's `det_*` columns report it")
+      .key("/detector/type", "`\"wrench\"`", "`\"wrench\"`",
+           "the measured thrust and torque against those the commands predict through (3) and (8); isolation "
+           "by least squares over every set of 1 to 3 rotors")
+      .fields("/detector", fields::kWrenchDetector)
+      .key("/detector/alpha", "number > 0", "`/controller/alpha`",
+           "horizon growth (16) of the controller an isolation starts, as `/controller_switch/alpha`")
       .section("initial_state", "", "", "Sec. 4.2")
       .key("/initial_state/position", "3 numbers", "[0, 0, 0]", "xi [m]")
       .key("/initial_state/velocity", "3 numbers", "[1, 0, -2]", "xi_dot [m/s]")
@@ -172,8 +186,10 @@ void sensors(Table& t) {
       .key("/sensors/accelerometer", "object or null", "none",
            "issue 27: the specific force in body axes [m/s^2] for a failure detector (it does not enter the "
            "state the controller sees): (e3 sum(T) + R^T f_ext) / m of the true vehicle just before each "
-           "sample, held over the accelerometer's own clock; its noise has a stream of its own. The trace gets "
-           "`acc_x`, `acc_y`, `acc_z`. The MPU-6000's noise density, 400 ug/sqrt(Hz), is 0.11 m/s^2 at 700 Hz")
+           "sample, held over the accelerometer's own clock; its noise has a stream of its own. The trace "
+           "gets "
+           "`acc_x`, `acc_y`, `acc_z`. The MPU-6000's noise density, 400 ug/sqrt(Hz), is 0.073 m/s^2 sampled "
+           "at 700 Hz (a 350 Hz band)")
       .fields("/sensors/accelerometer", fields::kSensorChannel)
       .fields("/sensors/accelerometer", fields::kSensorBias)
       .key("/sensors/accelerometer/saturation", "number > 0", "none",

@@ -34,6 +34,9 @@ void read_nominal_controller(const json& section, const std::string& file, Scena
 /// /controller_switch (Sec. 5 FTO), after /nominal_controller and /simulation: s.controller_switch.
 void read_controller_switch(const json& section, const std::string& file, ReadForm form, Scenario& s);
 
+/// /detector (issue 27), after /sensors and /controller_switch: s.detector.
+void read_detector(const json& section, const std::string& file, Scenario& s);
+
 /// Every resolved value (Scenario::resolved), which ReadForm::resolved reads back.
 json resolved_json(const Scenario& s);
 

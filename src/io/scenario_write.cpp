@@ -139,6 +139,11 @@ json resolved_json(const Scenario& s) {
   }
   j["simulation"] = simulation_json(s);
   j["sensors"] = sensors_json(s.simulation.sensors);
+  if (s.detector.enabled) {
+    j["detector"] = {{"type", name_of(kDetectorTypeNames, s.detector.type)}};
+    write_fields(j["detector"], s.detector.wrench, fields::kWrenchDetector);
+    j["detector"]["alpha"] = s.detector.alpha;
+  }
   j["output"] = json::object();
   write_fields(j["output"], s.output, fields::kOutput);
   return j;

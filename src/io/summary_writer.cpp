@@ -7,6 +7,7 @@
 #include "io/system_info.hpp"
 #include "model/attitude.hpp"
 #include "sim/controller.hpp"
+#include "sim/failure_detector.hpp"
 
 namespace hexmpc::io {
 
@@ -62,6 +63,83 @@ json controller_json(const RunFacts& f, const ResolvedYawRate& yaw) {
     if (!yaw.equilibrium.is_null()) j["yaw_rate_reference"]["equilibrium"] = yaw.equilibrium;
   }
   j.update(phases_json(f.phases, &sim::ControllerPhase::figures));
+  return j;
+}
+
+// The truth a detector is judged against (issue 27): the rotors stopped and each rotor's
+// efficiency by time t, from the failure events (a stuck rotor counts as efficiency 0 here: it
+// gives no thrust the command controls).
+struct TrueFailure {
+  model::RotorFailure stopped;
+  std::array<double, kRotorCount> efficiency{1, 1, 1, 1, 1, 1};
+  double last_event_t = -1.0;  // < 0: none yet
+};
+TrueFailure true_failure_at(const FailureSection& failure, double t) {
+  TrueFailure out;
+  std::vector<int> stopped;
+  for (const auto& e : failure.events) {
+    if (t < e.time - 1e-9) break;
+    out.last_event_t = e.time;
+    for (int r : e.rotors) {
+      const auto i = static_cast<std::size_t>(r - 1);
+      out.efficiency[i] = e.kind == sim::FailureKind::efficiency ? e.efficiency : 0.0;
+      if (e.kind != sim::FailureKind::efficiency || e.efficiency == 0.0) stopped.push_back(r);
+    }
+  }
+  std::sort(stopped.begin(), stopped.end());
+  out.stopped = model::RotorFailure::stopped(stopped);
+  return out;
+}
+
+// The detector's report: its figures, every alarm, every isolation judged against the events.
+json detection_json(const sim::FailureDetector& d, const FailureSection& failure,
+                    double efficiency_tolerance) {
+  json j = {{"detector", d.name()}};
+  j.update(figures_json(d.figures()));
+  json alarms = json::array();
+  for (const auto& a : d.alarms())
+    alarms.push_back({{"t", a.t}, {"statistic", a.statistic}, {"cleared", a.cleared}});
+  j["alarms"] = alarms;
+  json isolations = json::array();
+  bool all_correct = true;
+  for (const auto& iso : d.isolations()) {
+    const TrueFailure truth = true_failure_at(failure, iso.t);
+    bool efficiencies_agree = true;
+    for (std::size_t i = 0; i < kRotorCount; ++i) {
+      if (std::abs(iso.efficiency[i] - truth.efficiency[i]) > efficiency_tolerance)
+        efficiencies_agree = false;
+    }
+    const bool correct = truth.last_event_t >= 0.0 &&
+                         iso.stopped.stopped_rotors() == truth.stopped.stopped_rotors() && efficiencies_agree;
+    all_correct = all_correct && correct;
+    isolations.push_back(
+        {{"t", iso.t},
+         {"delay", truth.last_event_t >= 0.0 ? json(iso.t - truth.last_event_t) : json(nullptr)},
+         {"false_alarm", truth.last_event_t < 0.0},
+         {"stopped_rotors", iso.stopped.stopped_rotors()},
+         {"efficiency", std::vector<double>(iso.efficiency.begin(), iso.efficiency.end())},
+         {"true_stopped_rotors", truth.stopped.stopped_rotors()},
+         {"true_efficiency", std::vector<double>(truth.efficiency.begin(), truth.efficiency.end())},
+         {"correct", correct},
+         {"statistic", iso.statistic},
+         {"residual_left", iso.residual_left}});
+  }
+  j["isolations"] = isolations;
+  j["efficiency_tolerance"] = efficiency_tolerance;
+  const bool any = !d.isolations().empty();
+  const double first_event = failure.events.empty() ? -1.0 : failure.events.front().time;
+  j["detected"] = any;
+  j["first_isolation_t"] = any ? json(d.isolations().front().t) : json(nullptr);
+  j["first_delay"] = any && first_event >= 0.0 && d.isolations().front().t >= first_event - 1e-9
+                         ? json(d.isolations().front().t - first_event)
+                         : json(nullptr);
+  j["false_alarms"] = static_cast<long>(std::count_if(
+      d.isolations().begin(), d.isolations().end(),
+      [&](const sim::Isolation& i) { return true_failure_at(failure, i.t).last_event_t < 0.0; }));
+  j["all_correct"] = any && all_correct;
+  j["isolation_count"] = static_cast<long>(d.isolations().size());
+  j["alarm_count"] = static_cast<long>(d.alarms().size());
+  j["stopped_rotors"] = any ? d.isolations().back().stopped.stopped_rotors() : std::vector<int>{};
   return j;
 }
 
@@ -215,6 +293,8 @@ json run_summary(const RunFacts& f) {
   if (json t = phases_json(f.phases, &sim::ControllerPhase::timing); !t.empty())
     j["timing"]["controller"] = t;
   if (plan.judge.in_flight) j["events"] = events_json(f);
+  if (const sim::FailureDetector* d = f.controller.detector())
+    j["detection"] = detection_json(*d, plan.output.failure, 0.1);
   j["scenario"] = plan.output.scenario;
   j["scenario_file"] = plan.output.scenario_file;
   j["software"] = software_and_machine();

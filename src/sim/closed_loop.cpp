@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "sim/disturbances.hpp"
+#include "sim/failure_detector.hpp"
 
 namespace hexmpc::sim {
 
@@ -128,15 +129,20 @@ RunRecord run_closed_loop(const PlantSettings& p, Actuators& actuators, Controll
   const long samples = sample_count(s);
   Controller::State x = x0;
   // Just before t = 0 no rotor has been commanded: the external force alone.
-  Vec3 true_specific_force = s.sensors.has_accelerometer ? plant.specific_force(Thrusts::Zero(), disturbances.force())
-                                                         : Vec3::Zero();
+  Vec3 true_specific_force = s.sensors.has_accelerometer
+                                 ? plant.specific_force(Thrusts::Zero(), disturbances.force())
+                                 : Vec3::Zero();
+  FailureDetector* const detector = controller.detector();
+  Thrusts last_command = Thrusts::Zero();
   for (long k = 0; k <= samples; ++k) {
     const double t = sample_time(k, samples, s);
     rec.metrics.add(t, x);
     for (auto& w : rec.windows) w.add(t, x);
     const Controller::State& reading = sensors.measure(t, x);
     const Vec3& specific_force = sensors.measure_specific_force(t, true_specific_force);
+    if (detector) detector->observe({t, &reading, &specific_force, &last_command});
     const ControlOutput cmd = controller.control(t, reading);
+    last_command = cmd.thrusts;
     const Thrusts applied = actuators.apply(t, cmd.thrusts);  // the rotors' set-points
     const Thrusts thrust = plant.rotor_thrusts(applied);      // what they produce at t
     if (disturbed) disturbances.next();
@@ -167,7 +173,8 @@ RunRecord run_closed_loop(const PlantSettings& p, Actuators& actuators, Controll
       break;
     }
     x = plant.state();
-    if (s.sensors.has_accelerometer) true_specific_force = plant.specific_force(applied, disturbances.force());
+    if (s.sensors.has_accelerometer)
+      true_specific_force = plant.specific_force(applied, disturbances.force());
     rec.samples = k + 1;
   }
   rec.final_state = x;

@@ -56,6 +56,8 @@ struct ControlOutput {
   std::string message;  // why, when status is not ok
 };
 
+class FailureDetector;  // sim/failure_detector.hpp
+
 class Controller {
  public:
   using State = model::QuaternionModel::State;
@@ -74,6 +76,10 @@ class Controller {
   }
   /// A switch's event, for a controller that switches; none for the others.
   virtual std::optional<SwitchEvent> switch_event() const { return std::nullopt; }
+  /// The failure detector that decides this controller's reconfiguration (issue 27), if any: the
+  /// closed loop shows it the sensors' readings before each control() call.
+  virtual FailureDetector* detector() { return nullptr; }
+  virtual const FailureDetector* detector() const { return nullptr; }
 };
 
 }  // namespace hexmpc::sim

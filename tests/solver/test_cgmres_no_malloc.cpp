@@ -21,6 +21,7 @@ void hexmpc_test_count_eigen_assert_failure();
 #include <string>
 #include <vector>
 
+#include "sim/wrench_detector.hpp"
 #include "solver/cgmres_solver.hpp"
 #include "support/new_via_malloc.hpp"
 #include "support/paper_case1.hpp"
@@ -170,6 +171,32 @@ TYPED_TEST(CgmresNoMallocPairs, MultipleShootingWithSafeguardDoesNotAllocate) {
   s.correction_kmax = 10;
   s.step_limit = 1e-3;
   TestFixture::expect_none(s);
+}
+
+// Issue 27: the detector's per-sample work allocates nothing, on healthy samples and on samples
+// under an alarm that has not yet persisted (its alarm list is reserved). An isolation, a rare
+// event, may allocate (its rotor set and the controller it starts).
+TEST(DetectorNoMalloc, ObserveDoesNotAllocate) {
+  const model::Airframe a;
+  sim::WrenchDetectorSettings settings;
+  settings.persistence = 1.0;  // an alarm that never isolates within the test
+  sim::WrenchDetector d(a, settings, 1e-3);
+  sim::Controller::State x = sim::Controller::State::Zero();
+  x[9] = 1;
+  Thrusts u = Thrusts::Constant(a.hover_thrust_six());
+  Vec3 f(0.0, 0.0, a.gravity());
+  d.observe({0.0, &x, &f, &u});
+  for (int k = 1; k <= 200; ++k) {
+    if (k == 100) f[2] = 0.5 * a.gravity();  // half the thrust lost: the alarm rises
+    x[6] += k >= 100 ? 1e-3 : 0.0;
+    Armed armed;
+    d.observe({1e-3 * k, &x, &f, &u});
+    test::count_operator_new = false;
+    ASSERT_EQ(g_eigen_assert_failures, 0) << k;
+    ASSERT_EQ(test::operator_new_calls, 0) << k;
+  }
+  EXPECT_EQ(d.alarms().size(), 1u);
+  EXPECT_TRUE(d.isolations().empty());
 }
 
 // One instance per registry pair, by name (support/registry_types.hpp).

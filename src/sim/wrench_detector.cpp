@@ -1,0 +1,239 @@
+#include "sim/wrench_detector.hpp"
+
+#include <algorithm>
+#include <bitset>
+#include <cmath>
+
+#include "model/errors.hpp"
+
+namespace hexmpc::sim {
+
+void validate(const WrenchDetectorSettings& s) {
+  const auto positive = [](double v, const char* field, const char* what) {
+    if (!(std::isfinite(v) && v > 0.0)) throw ParameterError(field, std::string("expected ") + what);
+  };
+  positive(s.threshold, "/threshold", "a threshold > 0");
+  if (!(std::isfinite(s.persistence) && s.persistence >= 0.0))
+    throw ParameterError("/persistence", "expected a time >= 0 [s]");
+  positive(s.observer_gain, "/observer_gain", "a gain > 0 [1/s]");
+  positive(s.thrust_scale, "/thrust_scale", "a scale > 0 [N]");
+  positive(s.torque_scale, "/torque_scale", "a scale > 0 [N m]");
+  if (!(std::isfinite(s.rotor_time_constant) && s.rotor_time_constant >= 0.0))
+    throw ParameterError("/rotor_time_constant", "expected a time constant >= 0 [s]");
+  if (!(s.stop_below >= 0.0 && s.stop_below < 1.0))
+    throw ParameterError("/stop_below", "expected an efficiency in [0, 1)");
+  if (!(std::isfinite(s.misfit_floor) && s.misfit_floor >= 0.0))
+    throw ParameterError("/misfit_floor", "expected a misfit >= 0");
+  if (!(std::isfinite(s.hypothesis_margin) && s.hypothesis_margin >= 1.0))
+    throw ParameterError("/hypothesis_margin", "expected a factor >= 1");
+}
+
+WrenchDetector::WrenchDetector(const model::Airframe& model, const WrenchDetectorSettings& settings,
+                               double dt)
+    : model_(model),
+      s_(settings),
+      dt_(dt),
+      lag_decay_(settings.rotor_time_constant > 0.0 ? std::exp(-dt / settings.rotor_time_constant) : 0.0) {
+  validate(s_);
+  effectiveness_.row(0).setOnes();
+  effectiveness_.bottomRows<3>() = model.thrust_to_torque();
+  isolations_.reserve(8);
+  alarms_.reserve(256);
+}
+
+void WrenchDetector::restart(const Vec3& w) {
+  momentum_start_ = model_.inertia() * w;
+  integral_.setZero();
+  r_torque_.setZero();
+  r_thrust_ = 0.0;
+  statistic_ = 0.0;
+  alarmed_ = false;
+}
+
+bool WrenchDetector::observe(const DetectorInput& in) {
+  const Vec3 w = in.reading->segment<3>(6);
+  if (!started_) {  // t = 0: nothing commanded yet
+    started_ = true;
+    restart(w);
+    w_previous_ = w;
+    return false;
+  }
+  // The thrusts the model predicts over the sample that just ended.
+  Thrusts set;
+  for (int i = 0; i < kRotorCount; ++i) {
+    set[i] = std::clamp((*in.command)[i], model_.u_min(), model_.u_max()) *
+             efficiency_[static_cast<std::size_t>(i)];
+  }
+  predicted_ =
+      s_.rotor_time_constant > 0.0 ? Thrusts(lag_decay_ * predicted_ + (1.0 - lag_decay_) * set) : set;
+  const double K = s_.observer_gain;
+  // (6): J w_dot = T u - w x J w - D w; the momentum observer integrates it with the residual.
+  const Mat3& J = model_.inertia();
+  const Vec3 Jw = J * w_previous_;
+  integral_ += dt_ * (model_.thrust_to_torque() * predicted_ - w_previous_.cross(Jw) -
+                      model_.drag() * w_previous_ + r_torque_);
+  r_torque_ = K * (J * w - momentum_start_ - integral_);
+  // (8): m a_z = sum(T) along body z, read by the accelerometer; a first-order filter of gain K.
+  const double thrust_measured = model_.mass() * (*in.specific_force)[2];
+  r_thrust_ += (1.0 - std::exp(-K * dt_)) * (thrust_measured - predicted_.sum() - r_thrust_);
+  w_previous_ = w;
+
+  statistic_ =
+      std::sqrt(std::pow(r_thrust_ / s_.thrust_scale, 2) + (r_torque_ / s_.torque_scale).squaredNorm());
+  if (statistic_ > max_statistic_) {
+    max_statistic_ = statistic_;
+    max_statistic_t_ = in.t;
+  }
+  if (statistic_ <= s_.threshold) {
+    if (alarmed_) alarms_.back().cleared = true;
+    alarmed_ = false;
+    return false;
+  }
+  if (!alarmed_) {
+    alarmed_ = true;
+    alarm_t_ = in.t;
+    alarms_.push_back({in.t, statistic_, false});
+  }
+  if (in.t - alarm_t_ < s_.persistence - 1e-9) return false;
+  const int stopped =
+      kRotorCount - (isolations_.empty() ? kRotorCount : isolations_.back().stopped.working_count());
+  if (stopped >= s_.max_stopped) return false;  // nothing more it may isolate
+  Isolation iso = isolate(in.t);
+  for (int i = 0; i < kRotorCount; ++i)
+    efficiency_[static_cast<std::size_t>(i)] = iso.efficiency[static_cast<std::size_t>(i)];
+  isolations_.push_back(iso);
+  restart(w);
+  return true;
+}
+
+double WrenchDetector::fit(unsigned mask, std::array<double, kRotorCount>& delta) const {
+  // residual rho ~ -A delta, A's columns W B_i u_i: min || rho + A delta ||, delta in [0, 1].
+  Eigen::Vector4d rho;
+  rho << r_thrust_ / s_.thrust_scale, r_torque_ / s_.torque_scale;
+  Eigen::Matrix<double, 4, 3> A = Eigen::Matrix<double, 4, 3>::Zero();
+  std::array<int, 3> rotor{};
+  int n = 0;
+  for (int i = 0; i < kRotorCount && n < 3; ++i) {
+    if (!(mask & (1u << i))) continue;
+    Eigen::Vector4d col = effectiveness_.col(i) * predicted_[i];  // the loss is a fraction of it
+    col[0] /= s_.thrust_scale;
+    col.tail<3>() /= s_.torque_scale;
+    A.col(n) = col;
+    rotor[static_cast<std::size_t>(n)] = i;
+    ++n;
+  }
+  // Projected least squares: solve, clamp to [0, 1], and solve again for the ones left free.
+  std::array<bool, 3> fixed{};
+  Eigen::Vector3d d = Eigen::Vector3d::Zero();
+  for (int pass = 0; pass < 3; ++pass) {
+    Eigen::Vector4d target = -rho;
+    for (int j = 0; j < n; ++j)
+      if (fixed[static_cast<std::size_t>(j)]) target -= A.col(j) * d[j];
+    Eigen::Matrix3d N = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    for (int j = 0; j < n; ++j) {
+      if (fixed[static_cast<std::size_t>(j)]) continue;
+      b[j] = A.col(j).dot(target);
+      for (int k = 0; k < n; ++k)
+        if (!fixed[static_cast<std::size_t>(k)]) N(j, k) = A.col(j).dot(A.col(k));
+    }
+    const Eigen::Vector3d free = N.ldlt().solve(b);
+    bool changed = false;
+    for (int j = 0; j < n; ++j) {
+      if (fixed[static_cast<std::size_t>(j)]) continue;
+      d[j] = free[j];
+      if (d[j] < 0.0 || d[j] > 1.0) {
+        d[j] = std::clamp(d[j], 0.0, 1.0);
+        fixed[static_cast<std::size_t>(j)] = true;
+        changed = true;
+      }
+    }
+    if (!changed) break;
+  }
+  delta.fill(0.0);
+  Eigen::Vector4d misfit = rho;
+  for (int j = 0; j < n; ++j) {
+    delta[static_cast<std::size_t>(rotor[static_cast<std::size_t>(j)])] = d[j];
+    misfit += A.col(j) * d[j];
+  }
+  return misfit.norm();
+}
+
+Isolation WrenchDetector::isolate(double t) const {
+  const model::RotorFailure before = isolations_.empty() ? model::RotorFailure{} : isolations_.back().stopped;
+  const int room = s_.max_stopped - (kRotorCount - before.working_count());
+  // The best hypothesis of each size, over the rotors not stopped yet.
+  std::array<double, 4> best_misfit{};
+  std::array<std::array<double, kRotorCount>, 4> best_delta{};
+  best_misfit.fill(INFINITY);
+  for (unsigned mask = 1; mask < (1u << kRotorCount); ++mask) {
+    const auto size = static_cast<int>(std::bitset<kRotorCount>(mask).count());
+    if (size > room || size > 3) continue;
+    bool usable = true;
+    for (int i = 0; i < kRotorCount; ++i)
+      if ((mask & (1u << i)) && (before.is_stopped(i + 1) || predicted_[i] <= 0.0)) usable = false;
+    if (!usable) continue;
+    std::array<double, kRotorCount> delta{};
+    const double m = fit(mask, delta);
+    if (m < best_misfit[static_cast<std::size_t>(size)]) {
+      best_misfit[static_cast<std::size_t>(size)] = m;
+      best_delta[static_cast<std::size_t>(size)] = delta;
+    }
+  }
+  std::size_t chosen = 0;
+  for (std::size_t size = 1; size <= 3 && chosen == 0; ++size) {
+    if (best_misfit[size] <= s_.misfit_floor) chosen = size;
+  }
+  if (chosen == 0) {
+    chosen = 1;
+    for (std::size_t size = 2; size <= 3; ++size) {
+      if (best_misfit[size] * s_.hypothesis_margin < best_misfit[chosen]) chosen = size;
+    }
+  }
+  Isolation iso;
+  iso.t = t;
+  iso.statistic = statistic_;
+  iso.residual_left = best_misfit[chosen];
+  std::vector<int> stopped = before.stopped_rotors();
+  for (int i = 0; i < kRotorCount; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    double e = efficiency_[k] * (1.0 - best_delta[chosen][k]);
+    if (before.is_stopped(i + 1) || e < s_.stop_below) {
+      e = 0.0;
+      if (!before.is_stopped(i + 1)) stopped.push_back(i + 1);
+    }
+    iso.efficiency[k] = e;
+  }
+  std::sort(stopped.begin(), stopped.end());
+  iso.stopped = model::RotorFailure::stopped(stopped);
+  return iso;
+}
+
+TraceSchema WrenchDetector::columns() {
+  return {{"det_statistic", "", "detector"}, {"det_r_thrust", "N", "detector"},
+          {"det_r_tx", "N m", "detector"},   {"det_r_ty", "N m", "detector"},
+          {"det_r_tz", "N m", "detector"},   {"det_alarm", "", "detector"}};
+}
+
+void WrenchDetector::trace_values(RowCursor& out) const {
+  out.put(statistic_);
+  out.put(r_thrust_);
+  for (int i = 0; i < 3; ++i) out.put(r_torque_[i]);
+  out.put(alarmed_ ? 1.0 : 0.0);
+}
+
+Report WrenchDetector::figures() const {
+  return {{"threshold", "", s_.threshold},
+          {"persistence", "s", s_.persistence},
+          {"observer_gain", "1/s", s_.observer_gain},
+          {"thrust_scale", "N", s_.thrust_scale},
+          {"torque_scale", "N m", s_.torque_scale},
+          {"rotor_time_constant", "s", s_.rotor_time_constant},
+          {"stop_below", "", s_.stop_below},
+          {"misfit_floor", "", s_.misfit_floor},
+          {"hypothesis_margin", "", s_.hypothesis_margin},
+          {"max_statistic", "", max_statistic_},
+          {"max_statistic_t", "s", max_statistic_t_}};
+}
+
+}  // namespace hexmpc::sim

@@ -1,0 +1,93 @@
+#pragma once
+// A model-based rotor-failure detector (issue 27): it compares the wrench the vehicle shows with
+// the wrench the commands predict through the rotor effectiveness of Eq. (3) and (8), in the
+// controller's model of the airframe (the true vehicle's /plant is hidden from it).
+//
+// Residuals, each a first-order filter of gain K (1/s) of (measured - predicted):
+//  - torque: the momentum observer r = K (J w - J w_0 - int (T u - w x J w - D w + r) dt) of
+//    Euler's equation (6), w from the gyro (no differentiation);
+//  - thrust: r_T' = K (m a_z - sum(u) - r_T), a_z the accelerometer's specific force along body z.
+// Predicted thrusts are the commands clipped to [u_min, u_max] times the efficiency isolated so
+// far, through the detector's own rotor lag when it models one.
+//
+// Decision: the statistic g = || [r_T / thrust_scale, r / torque_scale] || over the threshold for
+// `persistence` seconds. Isolation: every hypothesis of 1 to 3 rotors not yet stopped is fitted by
+// least squares, residual ~ -sum_i B_i u_i delta_i with each loss delta_i in [0, 1]. The fewest
+// rotors whose best set leaves a misfit within `misfit_floor` (noise: a healthy flight's statistic)
+// are taken; when no size does, a larger set is taken only when it leaves less than
+// 1 / hypothesis_margin of the best smaller set's misfit.
+// An efficiency 1 - delta below `stop_below` counts as a stop. After an isolation the observer
+// restarts from the reading, with the isolated efficiencies in its prediction, and watches for the
+// next failure.
+//
+// One sample cannot separate every multi-rotor hypothesis: the effectiveness matrix is 4 x 6, so
+// any three rotors' columns can fit most residuals. The hypothesis margin favours the fewest
+// rotors; a simultaneous double or triple failure may be isolated as fewer rotors at first and
+// completed by the next isolation.
+#include <array>
+#include <cstdint>
+
+#include "model/airframe.hpp"
+#include "sim/failure_detector.hpp"
+
+namespace hexmpc::sim {
+
+struct WrenchDetectorSettings {
+  double threshold = 5.0;            // on the normalised statistic g
+  double persistence = 0.01;         // [s] g above the threshold this long before an isolation
+  double observer_gain = 200.0;      // K [1/s] of both residual filters
+  double thrust_scale = 1.0;         // [N] what one unit of g is in thrust
+  double torque_scale = 0.05;        // [N m] and in torque
+  double rotor_time_constant = 0.0;  // [s] the detector's own model of a rotor lag (0: none)
+  double stop_below = 0.3;           // an isolated efficiency below this is a stop
+  double misfit_floor = 2.0;  // a set that leaves at most this misfit (in g) is taken, fewest rotors first
+  double hypothesis_margin = 3.0;  // >= 1: else, how much better a larger set must fit
+  int max_stopped = 3;             // stopped rotors in all, at most
+};
+
+/// Throws ParameterError naming the field (relative to /detector) when a setting is out of range.
+void validate(const WrenchDetectorSettings& s);
+
+class WrenchDetector final : public FailureDetector {
+ public:
+  WrenchDetector(const model::Airframe& model, const WrenchDetectorSettings& settings, double dt);
+
+  std::string name() const override { return "wrench"; }
+  bool observe(const DetectorInput& in) override;
+  const std::vector<Isolation>& isolations() const override { return isolations_; }
+  const std::vector<Alarm>& alarms() const override { return alarms_; }
+  TraceSchema trace_columns() const override { return columns(); }
+  static TraceSchema columns();
+  void trace_values(RowCursor& out) const override;
+  Report figures() const override;
+
+  /// The residuals of the last sample: thrust [N], torque [N m], and the statistic.
+  double thrust_residual() const { return r_thrust_; }
+  const Vec3& torque_residual() const { return r_torque_; }
+  double statistic() const { return statistic_; }
+
+ private:
+  void restart(const Vec3& w);
+  Isolation isolate(double t) const;
+  // The least-squares losses of the rotors of `mask` for the present residual, each in [0, 1];
+  // returns the misfit left (in units of g).
+  double fit(unsigned mask, std::array<double, kRotorCount>& delta) const;
+
+  model::Airframe model_;
+  WrenchDetectorSettings s_;
+  double dt_, lag_decay_;
+  Eigen::Matrix<double, 4, kRotorCount> effectiveness_;  // [1 ... 1; T of (3)]: thrust and torque per thrust
+  std::array<double, kRotorCount> efficiency_{1, 1, 1, 1, 1, 1};
+  bool started_ = false;
+  Thrusts predicted_ = Thrusts::Zero();  // over the sample that just ended (after the lag)
+  Vec3 momentum_start_ = Vec3::Zero(), integral_ = Vec3::Zero(), w_previous_ = Vec3::Zero();
+  Vec3 r_torque_ = Vec3::Zero();
+  double r_thrust_ = 0.0, statistic_ = 0.0;
+  bool alarmed_ = false;
+  double alarm_t_ = 0.0;
+  double max_statistic_ = 0.0, max_statistic_t_ = 0.0;
+  std::vector<Isolation> isolations_;
+  std::vector<Alarm> alarms_;
+};
+
+}  // namespace hexmpc::sim

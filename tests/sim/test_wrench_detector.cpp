@@ -1,0 +1,151 @@
+// The wrench detector (issue 27) on an open-loop hover: it stays quiet on healthy flight, isolates
+// each single rotor that stops within a few tens of milliseconds, estimates a partial loss, adds a
+// second failure to the first, and a controller that reconfigures flies what it isolated.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "model/errors.hpp"
+#include "sim/closed_loop.hpp"
+#include "sim/reconfiguring_controller.hpp"
+#include "sim/wrench_detector.hpp"
+#include "support/memory_trace.hpp"
+
+namespace hexmpc::sim {
+namespace {
+
+struct Hover final : Controller {
+  Thrusts u;
+  double tag = 0.0;
+  explicit Hover(const Thrusts& thrusts, double tag = 0.0) : u(thrusts), tag(tag) {}
+  std::string name() const override { return "hover" + std::to_string(static_cast<int>(tag)); }
+  ControlOutput control(double, const State&) override { return {u, ControllerStatus::ok, {}}; }
+  TraceSchema trace_columns() const override { return {{"tag", "", "controller"}}; }
+  void trace_values(RowCursor& out) const override { out.put(tag); }
+};
+
+ClosedLoopSettings loop(double duration) {
+  ClosedLoopSettings cl;
+  cl.duration = duration;
+  cl.dt = 1e-3;
+  cl.sensors.ideal = false;  // every channel at every control sample, no noise
+  cl.sensors.has_accelerometer = true;
+  return cl;
+}
+
+Controller::State level() {
+  Controller::State x0 = Controller::State::Zero();
+  x0[9] = 1;
+  return x0;
+}
+
+struct Flight {
+  RunRecord record;
+  std::vector<Isolation> isolations;
+  std::vector<Alarm> alarms;
+  double max_statistic = 0.0;
+  std::size_t reconfigurations = 0;
+  test::MemoryTrace trace;
+};
+
+Flight fly(const std::vector<FailureEvent>& events, double duration,
+           const WrenchDetectorSettings& settings = {}, ReconfiguringController::Builder build = nullptr) {
+  const model::Airframe a;
+  Actuators act(events, a.u_min(), a.u_max(), StoppedThrust::zero);
+  auto detector = std::make_unique<WrenchDetector>(a, settings, 1e-3);
+  WrenchDetector* d = detector.get();
+  ReconfiguringController c(std::make_unique<Hover>(Thrusts::Constant(a.hover_thrust_six())),
+                            std::move(detector), std::move(build));
+  Flight f;
+  f.record = run_closed_loop(a, act, c, level(), loop(duration), {}, &f.trace);
+  f.isolations = d->isolations();
+  f.alarms = d->alarms();
+  f.max_statistic = d->statistic();
+  for (const auto& e : d->figures())
+    if (e.name == "max_statistic") f.max_statistic = std::get<double>(e.value);
+  f.reconfigurations = c.reconfigurations();
+  return f;
+}
+
+TEST(WrenchDetector, AHealthyHoverRaisesNoAlarm) {
+  const Flight f = fly({}, 1.0);
+  ASSERT_EQ(f.record.outcome.status, RunStatus::completed);
+  EXPECT_TRUE(f.alarms.empty());
+  EXPECT_TRUE(f.isolations.empty());
+  EXPECT_LT(f.max_statistic, 1e-6);  // the model is the plant: the residual is rounding
+}
+
+TEST(WrenchDetector, EverySingleStopIsIsolatedWithin30Milliseconds) {
+  for (int rotor = 1; rotor <= 6; ++rotor) {
+    const Flight f = fly({{0.2, {rotor}, FailureKind::stop, 0.0, 0.0}}, 0.3);
+    ASSERT_EQ(f.isolations.size(), 1u) << rotor;
+    const Isolation& iso = f.isolations[0];
+    EXPECT_EQ(iso.stopped.stopped_rotors(), std::vector<int>({rotor})) << rotor;
+    EXPECT_GT(iso.t, 0.2) << rotor;
+    EXPECT_LE(iso.t - 0.2, 0.030) << rotor;
+    for (int i = 1; i <= 6; ++i)
+      EXPECT_EQ(iso.efficiency[static_cast<std::size_t>(i - 1)], i == rotor ? 0.0 : 1.0) << rotor;
+  }
+}
+
+TEST(WrenchDetector, APartialLossIsIsolatedWithItsEfficiency) {
+  WrenchDetectorSettings s;
+  s.threshold = 2.0;  // a 40% loss of a hover thrust is a statistic of about 4.6
+  for (double eta : {0.6, 0.4}) {
+    const Flight f = fly({{0.2, {3}, FailureKind::efficiency, eta, 0.0}}, 0.4, s);
+    ASSERT_EQ(f.isolations.size(), 1u) << eta;
+    EXPECT_EQ(f.isolations[0].stopped.working_count(), 6) << eta;
+    EXPECT_NEAR(f.isolations[0].efficiency[2], eta, 0.1) << eta;
+    EXPECT_LE(f.isolations[0].t - 0.2, 0.3) << eta;
+  }
+}
+
+TEST(WrenchDetector, ASecondFailureIsAddedToTheFirst) {
+  const Flight f =
+      fly({{0.1, {6}, FailureKind::stop, 0.0, 0.0}, {0.2, {3}, FailureKind::stop, 0.0, 0.0}}, 0.3);
+  ASSERT_EQ(f.isolations.size(), 2u);
+  EXPECT_EQ(f.isolations[0].stopped.stopped_rotors(), std::vector<int>({6}));
+  EXPECT_EQ(f.isolations[1].stopped.stopped_rotors(), std::vector<int>({3, 6}));
+  EXPECT_GT(f.isolations[1].t, 0.2);
+  EXPECT_LE(f.isolations[1].t - 0.2, 0.030);
+}
+
+TEST(ReconfiguringController, TheIsolatedSetsControllerFliesFromTheIsolation) {
+  std::vector<model::RotorFailure> built;
+  const model::Airframe a;
+  const Flight f = fly({{0.1, {2}, FailureKind::stop, 0.0, 0.0}}, 0.2, {}, [&](const Isolation& iso) {
+    built.push_back(iso.stopped);
+    return std::make_unique<Hover>(Thrusts::Constant(a.hover_thrust_six()), 1.0);
+  });
+  ASSERT_EQ(built.size(), 1u);
+  EXPECT_EQ(built[0].stopped_rotors(), std::vector<int>({2}));
+  EXPECT_EQ(f.reconfigurations, 1u);
+  const auto& cols = f.trace.columns;
+  const auto tag = static_cast<std::size_t>(std::find(cols.begin(), cols.end(), "tag") - cols.begin());
+  const auto flying =
+      static_cast<std::size_t>(std::find(cols.begin(), cols.end(), "controller") - cols.begin());
+  ASSERT_LT(flying, cols.size());
+  EXPECT_EQ(cols.back(), "det_alarm");
+  for (const auto& row : f.trace.rows) {
+    const bool after = row[0] >= f.isolations[0].t - 1e-12;
+    EXPECT_EQ(row[tag], after ? 1.0 : 0.0) << row[0];
+    EXPECT_EQ(row[flying], after ? 1.0 : 0.0) << row[0];
+  }
+}
+
+TEST(WrenchDetector, SettingsOutOfRangeNameTheirField) {
+  WrenchDetectorSettings s;
+  s.threshold = 0.0;
+  try {
+    validate(s);
+    FAIL() << "a threshold of 0 was accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.field(), "/threshold");
+  }
+  s = {};
+  s.hypothesis_margin = 0.5;
+  EXPECT_THROW(validate(s), ParameterError);
+}
+
+}  // namespace
+}  // namespace hexmpc::sim
