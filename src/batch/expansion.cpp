@@ -130,7 +130,10 @@ void apply_grid_point(RunSpec& run, std::string& where, const SweepSpec& spec, c
 void apply_random_sample(RunSpec& run, const SweepSpec& spec, const Point& pt, const Samples& samples) {
   for (std::size_t a = 0; a < spec.random.size() && spec.count > 0; ++a) {
     const auto& vals = samples[pt.sample][a];
-    const json v = vals.size() == 1 ? json(vals[0]) : json(vals);
+    const bool integer = spec.random[a].distribution == Distribution::integer_uniform;
+    const json v = integer            ? json(static_cast<std::int64_t>(vals[0]))
+                   : vals.size() == 1 ? json(vals[0])
+                                      : json(vals);
     for (const auto& p : spec.random[a].pointers) set_value(run.doc, p, v, pt.src);
     for (double x : vals) run.parameters.push_back(format_number(x));
   }
@@ -227,6 +230,8 @@ std::vector<double> random_sample(const RandomAxis& a, std::uint64_t seed, std::
       return {a2 * std::cos(2 * kPi * u3), a1 * std::sin(2 * kPi * u2), a1 * std::cos(2 * kPi * u2),
               a2 * std::sin(2 * kPi * u3)};
     }
+    case Distribution::integer_uniform:
+      return {std::min(a.max, a.min + std::floor((a.max - a.min + 1.0) * s.uniform01()))};
     case Distribution::uniform_ball: {  // direction from normals, radius r u^(1/d)
       std::vector<double> v(static_cast<std::size_t>(a.dimension));
       double n2 = 0;

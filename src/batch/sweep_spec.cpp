@@ -89,7 +89,8 @@ RandomAxis read_random_axis(ObjectReader r) {
   read_pointers(r, a.name, a.pointers);
   if (!r.has("distribution"))
     r.fail("distribution",
-           "expected one of \"uniform\", \"normal\", \"log_uniform\", \"unit_quaternion\", \"uniform_ball\"");
+           "expected one of \"uniform\", \"normal\", \"log_uniform\", \"unit_quaternion\", \"uniform_ball\", "
+           "\"integer_uniform\"");
   a.distribution = read_distribution(r);
   auto need = [&](const std::string& key) {
     if (!r.has(key))
@@ -117,6 +118,16 @@ RandomAxis read_random_axis(ObjectReader r) {
         if (!(a.max > a.min)) r.fail("max", "expected max > min");
       }
       break;
+    case Distribution::integer_uniform: {  // an integer in [min, max], e.g. a seed
+      const auto whole = [&](const std::string& key) {
+        if (!r.has(key)) r.fail(key, "expected an integer (required by the integer_uniform distribution)");
+        return static_cast<double>(r.integer(key, 0, 0, 9007199254740991L));
+      };
+      a.min = whole("min");
+      a.max = whole("max");
+      if (!(a.max >= a.min)) r.fail("max", "expected max >= min");
+      break;
+    }
     case Distribution::unit_quaternion:
       break;
     case Distribution::uniform_ball:

@@ -5,11 +5,10 @@
 // every error names the file, the JSON path and what was expected. See docs/sweeps.md.
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "model/named_enum.hpp"
 
@@ -29,25 +28,29 @@ struct GridAxis {
   std::vector<nlohmann::json> values;
 };
 
-enum class Distribution { uniform, normal, log_uniform, unit_quaternion, uniform_ball };
+enum class Distribution { uniform, normal, log_uniform, unit_quaternion, uniform_ball, integer_uniform };
 /// Their names in a sweep file (/random/axes/K/distribution).
-inline constexpr NameTable<Distribution, 5> kDistributionNames{{{Distribution::uniform, "uniform"},
-                                                                {Distribution::normal, "normal"},
-                                                                {Distribution::log_uniform, "log_uniform"},
-                                                                {Distribution::unit_quaternion, "unit_quaternion"},
-                                                                {Distribution::uniform_ball, "uniform_ball"}}};
+inline constexpr NameTable<Distribution, 6> kDistributionNames{
+    {{Distribution::uniform, "uniform"},
+     {Distribution::normal, "normal"},
+     {Distribution::log_uniform, "log_uniform"},
+     {Distribution::unit_quaternion, "unit_quaternion"},
+     {Distribution::uniform_ball, "uniform_ball"},
+     {Distribution::integer_uniform, "integer_uniform"}}};
 
 struct RandomAxis {
   std::string name;
   std::vector<std::string> pointers;
   Distribution distribution = Distribution::uniform;
-  double min = 0, max = 0;     // uniform, log_uniform; normal: optional truncation bounds
-  bool bounded = false;        // normal only: min/max given
-  double mean = 0, stddev = 1; // normal
-  double radius = 1;           // uniform_ball: a vector uniform in the ball |v| <= radius
-  int dimension = 3;           // uniform_ball
-  int width() const {          // numbers per sample
-    return distribution == Distribution::unit_quaternion ? 4 : distribution == Distribution::uniform_ball ? dimension : 1;
+  double min = 0, max = 0;      // uniform, log_uniform; normal: optional truncation bounds
+  bool bounded = false;         // normal only: min/max given
+  double mean = 0, stddev = 1;  // normal
+  double radius = 1;            // uniform_ball: a vector uniform in the ball |v| <= radius
+  int dimension = 3;            // uniform_ball
+  int width() const {           // numbers per sample
+    return distribution == Distribution::unit_quaternion ? 4
+           : distribution == Distribution::uniform_ball  ? dimension
+                                                         : 1;
   }
 };
 
@@ -61,7 +64,7 @@ struct SweepSpec {
   std::string file;  // the sweep file, for messages
   std::string name, description;
   std::uint64_t seed = 0;
-  bool scenario_axis = false;  // "scenarios" was given: a "scenario" column
+  bool scenario_axis = false;             // "scenarios" was given: a "scenario" column
   std::vector<ScenarioSource> scenarios;  // "base" gives exactly one
   std::vector<int> cases;                 // "cases": /failure = {"case": k} for each, crossed
   std::vector<std::pair<std::string, nlohmann::json>> set;  // applied to every run, before the axes
@@ -72,7 +75,8 @@ struct SweepSpec {
 };
 
 SweepSpec load_sweep_spec(const std::filesystem::path& file);
-SweepSpec parse_sweep_spec(const nlohmann::json& doc, const std::string& file, const std::filesystem::path& base_dir);
+SweepSpec parse_sweep_spec(const nlohmann::json& doc, const std::string& file,
+                           const std::filesystem::path& base_dir);
 
 std::string to_string(Distribution d);
 

@@ -32,9 +32,12 @@ TEST(BatchExpansion, GridCasesAndRandomAreCrossed) {
   EXPECT_EQ(e.runs[0].scenario.failure.paper_case, 1);
   EXPECT_DOUBLE_EQ((*e.runs[3].scenario.controller.open_loop.thrusts)[0], 2.7);
   // Sample k draws the same body rates in every case and grid point.
-  EXPECT_EQ(e.runs[1].doc["initial_state"]["angular_velocity"], e.runs[7].doc["initial_state"]["angular_velocity"]);
-  EXPECT_EQ(e.runs[1].doc["initial_state"]["angular_velocity"], e.runs[4].doc["initial_state"]["angular_velocity"]);
-  EXPECT_NE(e.runs[0].doc["initial_state"]["angular_velocity"], e.runs[1].doc["initial_state"]["angular_velocity"]);
+  EXPECT_EQ(e.runs[1].doc["initial_state"]["angular_velocity"],
+            e.runs[7].doc["initial_state"]["angular_velocity"]);
+  EXPECT_EQ(e.runs[1].doc["initial_state"]["angular_velocity"],
+            e.runs[4].doc["initial_state"]["angular_velocity"]);
+  EXPECT_NE(e.runs[0].doc["initial_state"]["angular_velocity"],
+            e.runs[1].doc["initial_state"]["angular_velocity"]);
   const auto all = ids(e);
   std::set<std::string> unique(all.begin(), all.end());
   EXPECT_EQ(unique.size(), e.runs.size());
@@ -135,8 +138,10 @@ TEST(BatchSpecValidation, ErrorsNameFileAndPath) {
   const std::string base = "\"base\": \"" + source_path("configs/hover.json").string() + "\"";
   expect_error("{}", "spec.json: /base: expected a base scenario");
   expect_error("{" + base + ", \"grids\": []}", "spec.json: /grids: unknown key");
-  expect_error("{" + base + ", \"grid\": [{\"pointer\": \"/a\"}]}", "spec.json: /grid/0/values: expected a non-empty list");
-  expect_error("{" + base + ", \"grid\": [{\"pointer\": \"a\", \"values\": [1]}]}", "/grid/0/pointer: expected a JSON pointer");
+  expect_error("{" + base + ", \"grid\": [{\"pointer\": \"/a\"}]}",
+               "spec.json: /grid/0/values: expected a non-empty list");
+  expect_error("{" + base + ", \"grid\": [{\"pointer\": \"a\", \"values\": [1]}]}",
+               "/grid/0/pointer: expected a JSON pointer");
   expect_error("{" + base + ", \"grid\": [{\"pointer\": \"/simulation/duration\", \"values\": [1, -1]}]}",
                "spec.json: /simulation/duration: expected a number > 0");
   expect_error("{" + base + ", \"grid\": [{\"pointer\": \"/simulation/duratoin\", \"values\": [1]}]}",
@@ -144,14 +149,21 @@ TEST(BatchSpecValidation, ErrorsNameFileAndPath) {
   expect_error("{" + base + ", \"grid\": [{\"pointer\": \"/simulation/duration\", \"values\": [1, 1]}]}",
                "resolve to the same scenario");
   expect_error("{" + base + ", \"random\": {\"axes\": []}}", "spec.json: /random/count: expected the number");
-  expect_error("{" + base + ", \"random\": {\"count\": 2, \"axes\": [{\"pointer\": \"/simulation/duration\", \"distribution\": \"gauss\"}]}}",
+  expect_error("{" + base +
+                   ", \"random\": {\"count\": 2, \"axes\": [{\"pointer\": \"/simulation/duration\", "
+                   "\"distribution\": \"gauss\"}]}}",
                "/random/axes/0/distribution: expected one of");
-  expect_error("{" + base + ", \"random\": {\"count\": 2, \"axes\": [{\"pointer\": \"/simulation/duration\", \"distribution\": \"uniform\", \"min\": 2, \"max\": 1}]}}",
+  expect_error("{" + base +
+                   ", \"random\": {\"count\": 2, \"axes\": [{\"pointer\": \"/simulation/duration\", "
+                   "\"distribution\": \"uniform\", \"min\": 2, \"max\": 1}]}}",
                "/random/axes/0/max: expected max > min");
-  expect_error("{" + base + ", \"random\": {\"count\": 2, \"axes\": [{\"pointer\": \"/simulation/duration\", \"distribution\": \"log_uniform\", \"max\": 1}]}}",
+  expect_error("{" + base +
+                   ", \"random\": {\"count\": 2, \"axes\": [{\"pointer\": \"/simulation/duration\", "
+                   "\"distribution\": \"log_uniform\", \"max\": 1}]}}",
                "/random/axes/0/min: expected a number");
   expect_error("{" + base + ", \"cases\": [1, 9]}", "/cases/1: expected a failure case 1..7");
-  expect_error("{" + base + ", \"grid\": [{\"pointer\": [\"/a\", \"/b\"], \"values\": [1]}]}", "/grid/0/name: expected a column name");
+  expect_error("{" + base + ", \"grid\": [{\"pointer\": [\"/a\", \"/b\"], \"values\": [1]}]}",
+               "/grid/0/name: expected a column name");
   expect_error("{\"base\": \"no-such-file.json\"}", "spec.json: /base: cannot use scenario");
   try {
     io::parse_json_strict("{\"seed\": 1, \"seed\": 2}", "spec.json");
@@ -159,6 +171,35 @@ TEST(BatchSpecValidation, ErrorsNameFileAndPath) {
   } catch (const io::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("/seed"), std::string::npos) << e.what();
   }
+}
+
+// integer_uniform draws integers in [min, max] and writes them as integers, so an integer field
+// (a disturbance seed) takes them; its bounds must be integers with max >= min.
+TEST(BatchExpansion, IntegerUniformGivesIntegersAnIntegerFieldAccepts) {
+  const std::string base = "\"base\": \"" + source_path("configs/hover.json").string() + "\"";
+  const auto e = expand_text(
+      "{" + base +
+      ", \"seed\": 3, \"random\": {\"count\": 40, \"axes\": [{\"name\": \"gust_seed\", "
+      "\"pointer\": \"/plant/disturbance/seed\", \"distribution\": \"integer_uniform\", "
+      "\"min\": 5, \"max\": 8}, {\"pointer\": \"/plant/mass_scale\", \"distribution\": \"uniform\", "
+      "\"min\": 0.9, \"max\": 1.1}]}}");
+  ASSERT_EQ(e.runs.size(), 40u);
+  std::set<std::uint64_t> seen;
+  for (const auto& r : e.runs) {
+    const auto& v = r.doc["plant"]["disturbance"]["seed"];
+    ASSERT_TRUE(v.is_number_integer()) << v.dump();
+    seen.insert(r.scenario.plant.disturbance.seed);
+    EXPECT_EQ(r.parameters.at(r.parameters.size() - 2), std::to_string(r.scenario.plant.disturbance.seed));
+  }
+  EXPECT_EQ(seen, (std::set<std::uint64_t>{5, 6, 7, 8}));  // 40 draws reach every value, none outside
+  expect_error("{" + base +
+                   ", \"random\": {\"count\": 2, \"axes\": [{\"pointer\": \"/plant/disturbance/seed\", "
+                   "\"distribution\": \"integer_uniform\", \"min\": 2.5, \"max\": 4}]}}",
+               "/random/axes/0/min: expected an integer");
+  expect_error("{" + base +
+                   ", \"random\": {\"count\": 2, \"axes\": [{\"pointer\": \"/plant/disturbance/seed\", "
+                   "\"distribution\": \"integer_uniform\", \"min\": 4, \"max\": 3}]}}",
+               "/random/axes/0/max: expected max >= min");
 }
 
 // "sensor_seed": "per_run" gives each run its own sensor noise: /sensors/seed is the top 53 bits of
@@ -178,7 +219,8 @@ TEST(BatchExpansion, PerRunSensorSeedReachesTheSensorsAndKeepsTheIds) {
     const std::uint64_t s = own.runs[i].scenario.simulation.sensors.seed;
     EXPECT_EQ(s, own.runs[i].seed >> 11);
     EXPECT_LT(s, 1ull << 53);
-    EXPECT_EQ(own.runs[i].scenario.resolved["sensors"]["seed"].get<std::uint64_t>(), s);  // echoed in the summary
+    EXPECT_EQ(own.runs[i].scenario.resolved["sensors"]["seed"].get<std::uint64_t>(),
+              s);  // echoed in the summary
     seeds.insert(s);
   }
   EXPECT_EQ(seeds.size(), 3u);
