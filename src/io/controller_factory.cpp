@@ -117,9 +117,10 @@ namespace {
 /// The controller for a set of stopped rotors a detector isolated: /cost's when it is the set /cost
 /// is designed for, else that set's defaults (Tables 1-3 for a paper case; the rule of /cost's
 /// documentation for any other set). A yaw-rate reference that needs an Appendix B solution the
-/// solver cannot find is left out (the controller then holds the yaw rate at 0).
+/// solver cannot find is left out (the controller then holds the yaw rate at 0); a default
+/// reference's sigmoid (22) is shifted to rise from the isolation time t.
 ControllerSpec isolated_set_spec(const Scenario& s, const ResolvedYawRate& yaw,
-                                 const model::RotorFailure& rotors) {
+                                 const model::RotorFailure& rotors, double t) {
   const double alpha = s.detector.alpha;
   if (rotors.stopped_rotors() == s.failure.rotors.stopped_rotors())
     return controller_spec(s, s.cost, rotors, yaw, "/controller", alpha);
@@ -134,6 +135,7 @@ ControllerSpec isolated_set_spec(const Scenario& s, const ResolvedYawRate& yaw,
   } catch (const InputError&) {
     y = ResolvedYawRate{};
   }
+  y.t_mid += t;  // the sigmoid (22) of a default reference rises from the isolation, as from t = 0
   return controller_spec(s, cost, rotors, y, "/controller", alpha);
 }
 
@@ -143,10 +145,12 @@ ControllerPlan plan_controllers(const Scenario& s, const ResolvedYawRate& yaw) {
   ControllerPlan plan;
   const double alpha = s.controller.cgmres.solver.alpha;
   if (s.detector.enabled) {
-    plan.detector = DetectorPlan{s.airframe, s.detector.wrench, s.controller.dt, {}};
+    plan.detector = DetectorPlan{s.airframe,       s.detector.type == DetectorType::oracle,
+                                 s.failure.events, s.detector.wrench,
+                                 s.controller.dt,  {}};
     if (s.nominal_cost) {
-      plan.detector->spec_for = [s, yaw](const model::RotorFailure& rotors) {
-        return isolated_set_spec(s, yaw, rotors);
+      plan.detector->spec_for = [s, yaw](const model::RotorFailure& rotors, double t) {
+        return isolated_set_spec(s, yaw, rotors, t);
       };
     }
   }

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "sim/oracle_detector.hpp"
 #include "sim/reconfiguring_controller.hpp"
 #include "sim/switching_controller.hpp"
 
@@ -22,12 +23,16 @@ std::unique_ptr<sim::Controller> build_controller(const ControllerPlan& plan) {
     sim::ReconfiguringController::Builder build;
     if (d.spec_for) {
       build = [make, spec_for = d.spec_for](const sim::Isolation& iso) {
-        return make(spec_for(iso.stopped));
+        return make(spec_for(iso.stopped, iso.t));
       };
     }
-    return std::make_unique<sim::ReconfiguringController>(
-        make(plan.nominal ? *plan.nominal : plan.primary),
-        std::make_unique<sim::WrenchDetector>(model::Airframe(d.model), d.settings, d.dt), std::move(build));
+    std::unique_ptr<sim::FailureDetector> detector;
+    if (d.oracle)
+      detector = std::make_unique<sim::OracleDetector>(d.events);
+    else
+      detector = std::make_unique<sim::WrenchDetector>(model::Airframe(d.model), d.settings, d.dt);
+    return std::make_unique<sim::ReconfiguringController>(make(plan.nominal ? *plan.nominal : plan.primary),
+                                                          std::move(detector), std::move(build));
   }
   if (!plan.nominal) return make(plan.primary);
   // Sec. 5: the six-rotor controller flies first (NO: throughout; FTO: until the switch).
@@ -45,7 +50,8 @@ sim::TraceSchema controller_trace_columns(const ControllerPlan& plan) {
   if (plan.nominal && plan.switch_time) columns.push_back(sim::SwitchingController::switch_column());
   if (plan.detector) {
     columns.push_back(sim::SwitchingController::switch_column());
-    for (auto& c : sim::WrenchDetector::columns()) columns.push_back(c);
+    if (!plan.detector->oracle)
+      for (auto& c : sim::WrenchDetector::columns()) columns.push_back(c);
   }
   return columns;
 }

@@ -90,11 +90,13 @@ const ControllerMethod& controller_method(ControllerType type);
 /// switch, the controller designed for the failure from `switch_time` on.
 /// A failure detector and what its isolations fly (issue 27).
 struct DetectorPlan {
-  model::AirframeParameters model;  // the controller's model of the vehicle
+  model::AirframeParameters model;        // the controller's model of the vehicle
+  bool oracle = false;                    // the failure known at once: told `events`
+  std::vector<sim::FailureEvent> events;  // (the oracle's only)
   sim::WrenchDetectorSettings settings;
   double dt = 1e-3;
   /// The controller for an isolated set of stopped rotors; empty: the detector only watches.
-  std::function<ControllerSpec(const model::RotorFailure&)> spec_for;
+  std::function<ControllerSpec(const model::RotorFailure&, double t)> spec_for;  // t: the isolation's
 };
 
 struct ControllerPlan {

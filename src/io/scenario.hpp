@@ -95,8 +95,10 @@ struct ControllerSwitch {
 /// with a nominal controller flying first, its isolation reconfigures the controller to the
 /// rotors it isolated (in place of /controller_switch). Without a nominal controller it only
 /// watches: its statistics, alarms and isolations are reported.
-enum class DetectorType { wrench };
-inline constexpr NameTable<DetectorType, 1> kDetectorTypeNames{{{DetectorType::wrench, "wrench"}}};
+/// `oracle`: the failure known at once (the experiments' reference, sim/oracle_detector.hpp).
+enum class DetectorType { wrench, oracle };
+inline constexpr NameTable<DetectorType, 2> kDetectorTypeNames{
+    {{DetectorType::wrench, "wrench"}, {DetectorType::oracle, "oracle"}}};
 struct DetectorSection {
   bool enabled = false;
   DetectorType type = DetectorType::wrench;

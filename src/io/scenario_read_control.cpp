@@ -193,7 +193,7 @@ void read_detector(const json& section, const std::string& file, Scenario& s) {
   } catch (const ParameterError& e) {
     throw InputError(file, "/detector" + e.field(), e.what());
   }
-  if (!s.simulation.sensors.has_accelerometer) {
+  if (d.type == DetectorType::wrench && !s.simulation.sensors.has_accelerometer) {
     throw InputError(file, "/detector",
                      "the wrench detector compares the thrust with the specific force: it needs "
                      "/sensors/accelerometer (e.g. {\"rate\": 700})");

@@ -79,6 +79,8 @@ void vehicle(Table& t) {
           "issue 27: failures as events in time order, instead of `failure`; a rotor fails once, at most 3 "
           "stop. The controller told of the failure is designed for the rotors they stop (a set equal to "
           "a paper case takes its defaults)")
+      .key("/failures", "list of objects", "none",
+           "the events `{time, rotors, kind, efficiency or thrust}`, below; `/failures/K` is event K")
       .key("/failures/K/time", "number >= 0, < duration", "-",
            "when the event acts: from the first control sample at or after it [s]")
       .key("/failures/K/rotors", "list of rotor numbers 1..6", "-", "the rotors it fails")
@@ -118,9 +120,13 @@ void controllers(Table& t) {
           "`/failure` or `/failures` stop, else that set's defaults), in place of `controller_switch`. "
           "Without one it only watches. Needs `/sensors/accelerometer`. The summary's `detection` and the "
           "trace's `det_*` columns report it")
-      .key("/detector/type", "`\"wrench\"`", "`\"wrench\"`",
-           "the measured thrust and torque against those the commands predict through (3) and (8); isolation "
-           "by least squares over every set of 1 to 3 rotors")
+      .key("/detector/type", "`\"wrench\"` or `\"oracle\"`", "`\"wrench\"`",
+           "wrench: the measured thrust and torque against those the commands predict through (3) and (8); "
+           "isolation by least squares over every set of 1 to 3 rotors. oracle: the failure known at once "
+           "(told "
+           "the events; isolates each at its first sample with the truth), the reference of the experiments. "
+           "A "
+           "default reference (22) of an isolated set rises from the isolation; `/cost`'s is taken as given")
       .fields("/detector", fields::kWrenchDetector)
       .key("/detector/alpha", "number > 0", "`/controller/alpha`",
            "horizon growth (16) of the controller an isolation starts, as `/controller_switch/alpha`")

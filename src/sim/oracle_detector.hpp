@@ -1,0 +1,52 @@
+#pragma once
+// The failure known at once (issue 27's reference): a "detector" told the failure events, which
+// isolates each at the first sample at or after its time, with the true stopped set and
+// efficiencies. It is not a detector a vehicle could have; it is the control of the experiments,
+// so that "recovered with the detector" and "with the failure known at once" fly the same
+// reconfiguration and differ only in the detection.
+#include <vector>
+
+#include "sim/actuators.hpp"
+#include "sim/failure_detector.hpp"
+
+namespace hexmpc::sim {
+
+class OracleDetector final : public FailureDetector {
+ public:
+  explicit OracleDetector(std::vector<FailureEvent> events) : events_(std::move(events)) {
+    isolations_.reserve(events_.size());
+  }
+
+  std::string name() const override { return "oracle"; }
+  bool observe(const DetectorInput& in) override {
+    bool any = false;
+    for (; next_ < events_.size() && in.t >= events_[next_].time - 1e-9; ++next_) {
+      const FailureEvent& e = events_[next_];
+      for (int r : e.rotors) {
+        const auto i = static_cast<std::size_t>(r - 1);
+        efficiency_[i] = e.kind == FailureKind::efficiency ? e.efficiency : 0.0;
+      }
+      any = true;
+    }
+    if (!any) return false;
+    std::vector<int> stopped;
+    for (int r = 1; r <= kRotorCount; ++r)
+      if (efficiency_[static_cast<std::size_t>(r - 1)] == 0.0) stopped.push_back(r);
+    isolations_.push_back({in.t, model::RotorFailure::stopped(stopped), efficiency_, 0.0, 0.0});
+    return true;
+  }
+  const std::vector<Isolation>& isolations() const override { return isolations_; }
+  const std::vector<Alarm>& alarms() const override { return alarms_; }
+  TraceSchema trace_columns() const override { return {}; }
+  void trace_values(RowCursor&) const override {}
+  Report figures() const override { return {}; }
+
+ private:
+  std::vector<FailureEvent> events_;
+  std::size_t next_ = 0;
+  std::array<double, kRotorCount> efficiency_{1, 1, 1, 1, 1, 1};
+  std::vector<Isolation> isolations_;
+  std::vector<Alarm> alarms_;
+};
+
+}  // namespace hexmpc::sim
