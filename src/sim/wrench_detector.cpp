@@ -64,8 +64,11 @@ bool WrenchDetector::observe(const DetectorInput& in) {
     set[i] = std::clamp((*in.command)[i], model_.u_min(), model_.u_max()) *
              efficiency_[static_cast<std::size_t>(i)];
   }
-  predicted_ =
-      s_.rotor_time_constant > 0.0 ? Thrusts(lag_decay_ * predicted_ + (1.0 - lag_decay_) * set) : set;
+  // Its lag starts spun up to the first command, as the plant's rotors do (sim/plant.hpp).
+  predicted_ = s_.rotor_time_constant > 0.0 && commanded_
+                   ? Thrusts(lag_decay_ * predicted_ + (1.0 - lag_decay_) * set)
+                   : set;
+  commanded_ = true;
   const double K = s_.observer_gain;
   // (6): J w_dot = T u - w x J w - D w; the momentum observer integrates it with the residual.
   const Mat3& J = model_.inertia();

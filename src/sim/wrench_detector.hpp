@@ -78,7 +78,7 @@ class WrenchDetector final : public FailureDetector {
   double dt_, lag_decay_;
   Eigen::Matrix<double, 4, kRotorCount> effectiveness_;  // [1 ... 1; T of (3)]: thrust and torque per thrust
   std::array<double, kRotorCount> efficiency_{1, 1, 1, 1, 1, 1};
-  bool started_ = false;
+  bool started_ = false, commanded_ = false;
   Thrusts predicted_ = Thrusts::Zero();  // over the sample that just ended (after the lag)
   Vec3 momentum_start_ = Vec3::Zero(), integral_ = Vec3::Zero(), w_previous_ = Vec3::Zero();
   Vec3 r_torque_ = Vec3::Zero();
