@@ -6,6 +6,7 @@
 #include "io/recovery_judge.hpp"
 #include "io/scenario_sections.hpp"
 #include "model/errors.hpp"
+#include "model/rotor_symmetry.hpp"
 
 namespace hexmpc::io {
 
@@ -115,20 +116,37 @@ std::vector<std::string> feasibility_warnings(const Scenario& s) {
 namespace {
 
 /// The controller for a set of stopped rotors a detector isolated: /cost's when it is the set /cost
-/// is designed for, else that set's defaults (Tables 1-3 for a paper case; the rule of /cost's
-/// documentation for any other set). A yaw-rate reference that needs an Appendix B solution the
-/// solver cannot find is left out (the controller then holds the yaw rate at 0); a default
-/// reference's sigmoid (22) is shifted to rise from the isolation time t.
+/// is designed for, else the defaults of the paper case it is a symmetry image of. A yaw-rate reference that
+/// needs an Appendix B solution the solver cannot find is left out (the controller then holds the yaw rate at
+/// 0); a default reference's sigmoid (22) is shifted to rise from the isolation time t.
 ControllerSpec isolated_set_spec(const Scenario& s, const ResolvedYawRate& yaw,
                                  const model::RotorFailure& rotors, double t) {
   const double alpha = s.detector.alpha;
   if (rotors.stopped_rotors() == s.failure.rotors.stopped_rotors())
     return controller_spec(s, s.cost, rotors, yaw, "/controller", alpha);
-  FailureSection f;
-  f.rotors = rotors;
-  f.paper_case = rotors.matching_paper_case();
-  const CostSection cost =
-      sections::read_cost(ObjectReader(json::object(), s.source, "/cost"), s.airframe, f);
+  // The defaults of the paper case the set is an image of (Tables 1-3), carried onto the set's
+  // rotors by the hexagon's symmetry (model/rotor_symmetry.hpp); a spinning case's yaw rate comes
+  // from the Appendix B solution of the set itself (the inertia is not symmetric).
+  CostSection cost;
+  if (rotors.working_count() == kRotorCount) {
+    cost = sections::read_cost(ObjectReader(json::object(), s.source, "/cost"), s.airframe, FailureSection{});
+  } else {
+    const model::CaseSymmetry map = model::case_symmetry(rotors);
+    FailureSection f;
+    f.paper_case = map.paper_case;
+    f.rotors = model::RotorFailure::paper_case(map.paper_case);
+    const CostSection of_case =
+        sections::read_cost(ObjectReader(json::object(), s.source, "/cost"), s.airframe, f);
+    cost = of_case;
+    for (std::size_t i = 0; i < kRotorCount; ++i) {
+      const auto j = static_cast<std::size_t>(map.rotor_of_case[i] - 1);
+      cost.input_weights[j] = of_case.input_weights[i];
+      cost.dummy_weights[j] = of_case.dummy_weights[i];
+      cost.input_reference[j] = of_case.input_reference[i];
+    }
+    if (cost.yaw_rate.enabled && map.paper_case != rotors.matching_paper_case())
+      cost.yaw_rate.from_equilibrium = true;
+  }
   ResolvedYawRate y;
   try {
     y = resolve(s, cost.yaw_rate, rotors, nullptr);
