@@ -14,6 +14,7 @@
 //   BM_PredictionStage/<model>/case1                       the forward sweep's work per grid point
 //   BM_OptimalityStageAndCostate/<model>/case1             the backward sweep's work per grid point
 //   BM_PreconditionerFactor, BM_PreconditionerApply /case<c>   M^-1 of stage_block: form, apply
+//   BM_WrenchDetectorObserve/healthy, /alarmed              one sample of the failure detector (issue 27)
 //
 // The problems are built as io::make_controller builds them from a scenario that gives only the
 // failure case: airframe of Table 4, weights and references of Tables 1-3 (paper_case_design),
@@ -52,6 +53,7 @@
 #include "ocp/cost_weights.hpp"
 #include "ocp/problem.hpp"
 #include "ocp/thrust_bounds.hpp"
+#include "sim/wrench_detector.hpp"
 #include "solver/cgmres_solver.hpp"
 #include "solver/gmres.hpp"
 #include "solver/solver_settings.hpp"
@@ -341,7 +343,8 @@ void bm_stage(benchmark::State& st, int c) {
       benchmark::DoNotOptimize(in.out);
       benchmark::DoNotOptimize(in.terms);
     } else {
-      s = problem.optimality_stage_and_costate(in.x, in.lambda, in.stage, in.terms, 0.02, in.out_full, in.out);
+      s = problem.optimality_stage_and_costate(in.x, in.lambda, in.stage, in.terms, 0.02, in.out_full,
+                                               in.out);
       benchmark::DoNotOptimize(in.out_full.data());
       benchmark::DoNotOptimize(in.out);
     }
@@ -360,8 +363,9 @@ void register_model() {
   const std::string mn(Model::name);
   for (Preconditioner pre : {Preconditioner::none, Preconditioner::stage_block}) {
     for (int c = 1; c <= 7; ++c) {
-      benchmark::RegisterBenchmark(("BM_Update/" + mn + "/case" + std::to_string(c) + "/" + name_of(pre)).c_str(),
-                                   [c, pre](benchmark::State& st) { bm_update<Model>(st, c, pre); })
+      benchmark::RegisterBenchmark(
+          ("BM_Update/" + mn + "/case" + std::to_string(c) + "/" + name_of(pre)).c_str(),
+          [c, pre](benchmark::State& st) { bm_update<Model>(st, c, pre); })
           ->Unit(benchmark::kMicrosecond);
     }
   }
@@ -371,8 +375,9 @@ void register_model() {
         ->Unit(benchmark::kMicrosecond);
   }
   for (int c = 1; c <= 7; ++c) {
-    benchmark::RegisterBenchmark(("BM_GmresSolve/" + mn + "/case" + std::to_string(c) + "/fd_product").c_str(),
-                                 [c](benchmark::State& st) { bm_gmres_fd<Model>(st, c); })
+    benchmark::RegisterBenchmark(
+        ("BM_GmresSolve/" + mn + "/case" + std::to_string(c) + "/fd_product").c_str(),
+        [c](benchmark::State& st) { bm_gmres_fd<Model>(st, c); })
         ->Unit(benchmark::kMicrosecond);
   }
   register_stage<Model, StageFn::f>("BM_ModelF/" + mn + "/case1");
@@ -382,7 +387,8 @@ void register_model() {
   register_stage<Model, StageFn::hamiltonian_x>("BM_HamiltonianX/" + mn + "/case1");
   register_stage<Model, StageFn::hamiltonian_u>("BM_HamiltonianU/" + mn + "/case1");
   register_stage<Model, StageFn::prediction_stage>("BM_PredictionStage/" + mn + "/case1");
-  register_stage<Model, StageFn::optimality_stage_and_costate>("BM_OptimalityStageAndCostate/" + mn + "/case1");
+  register_stage<Model, StageFn::optimality_stage_and_costate>("BM_OptimalityStageAndCostate/" + mn +
+                                                               "/case1");
   for (int c : {1, 4, 7}) {
     benchmark::RegisterBenchmark(
         ("BM_UpdateFischerBurmeister/" + mn + "/case" + std::to_string(c) + "/stage_block").c_str(),
@@ -415,13 +421,41 @@ void bm_preconditioner(benchmark::State& st, int c, bool apply) {
   }
 }
 
+// Issue 27: one sample of the wrench detector (its residuals and statistic), healthy hover, and
+// one under an alarm that has not yet persisted (the same arithmetic; isolation is an event).
+void bm_detector(benchmark::State& st, bool alarmed) {
+  const model::Airframe a;
+  sim::WrenchDetectorSettings settings;
+  settings.persistence = 1e9;  // alarmed samples never isolate
+  sim::WrenchDetector d(a, settings, 1e-3);
+  sim::Controller::State x = sim::Controller::State::Zero();
+  x[9] = 1;
+  const Thrusts u = Thrusts::Constant(a.hover_thrust_six());
+  const Vec3 f(0.0, 0.0, alarmed ? 0.5 * a.gravity() : a.gravity());
+  d.observe({0.0, &x, &f, &u});
+  double t = 0.0;
+  for (auto _ : st) {
+    t += 1e-3;
+    benchmark::DoNotOptimize(d.observe({t, &x, &f, &u}));
+    benchmark::ClobberMemory();
+  }
+  st.counters["statistic"] = d.statistic();
+}
+
 void register_all() {
+  for (bool alarmed : {false, true}) {
+    benchmark::RegisterBenchmark(
+        alarmed ? "BM_WrenchDetectorObserve/alarmed" : "BM_WrenchDetectorObserve/healthy",
+        [alarmed](benchmark::State& st) { bm_detector(st, alarmed); })
+        ->Unit(benchmark::kNanosecond);
+  }
   register_model<model::QuaternionModel>();
   register_model<model::EulerModel>();
   for (int c : {1, 4, 7}) {
     for (bool apply : {false, true}) {
       benchmark::RegisterBenchmark(
-          ((apply ? "BM_PreconditionerApply/case" : "BM_PreconditionerFactor/case") + std::to_string(c)).c_str(),
+          ((apply ? "BM_PreconditionerApply/case" : "BM_PreconditionerFactor/case") + std::to_string(c))
+              .c_str(),
           [c, apply](benchmark::State& st) { bm_preconditioner(st, c, apply); })
           ->Unit(benchmark::kMicrosecond);
     }
