@@ -2,7 +2,9 @@
 // Reconfiguration on detection (issue 27): the first controller flies until the detector
 // isolates a failure; then the controller the builder makes for the isolated set takes over from
 // the state measured at that sample (its own start-up, as after the Sec. 5 switch). A second
-// isolation reconfigures again. A wrong isolation is flown as isolated. Without a builder the
+// isolation that stops more rotors reconfigures again; one that only estimates an efficiency (a
+// partial loss, above the detector's stop_below) leaves the flying controller alone, as its model
+// has no efficiency to take it. A wrong isolation is flown as isolated. Without a builder the
 // detector only watches (its statistics and alarms are reported) and the first controller flies
 // throughout. Every controller must log the same trace columns; a column "controller" says
 // which one is flying (0, 1, ...), and the detector's columns follow.
@@ -37,12 +39,12 @@ class ReconfiguringController final : public Controller {
   const FailureDetector* detector() const override { return detector_.get(); }
 
   ControlOutput control(double t, const State& measured) override {
-    if (build_ && detector_->isolations().size() > reconfigured_) {
+    if (build_ && detector_->isolations().size() > reconfigured_) {  // a new isolation (an event)
       reconfigured_ = detector_->isolations().size();
-      std::unique_ptr<Controller> next = build_(detector_->isolations().back());
-      if (column_names(next->trace_columns()) != column_names(flown_.front().controller->trace_columns()))
-        throw std::logic_error("a reconfigured controller must log the same trace columns as the first");
-      flown_.push_back({std::move(next), t});
+      if (detector_->isolations().back().stopped.stopped_rotors() != flying_set_.stopped_rotors()) {
+        flying_set_ = detector_->isolations().back().stopped;
+        build_next(t);
+      }
     }
     return flown_.back().controller->control(t, measured);
   }
@@ -74,6 +76,14 @@ class ReconfiguringController final : public Controller {
   std::size_t reconfigurations() const { return flown_.size() - 1; }
 
  private:
+  // The controller for the latest isolation takes over from t.
+  void build_next(double t) {
+    std::unique_ptr<Controller> next = build_(detector_->isolations().back());
+    if (column_names(next->trace_columns()) != column_names(flown_.front().controller->trace_columns()))
+      throw std::logic_error("a reconfigured controller must log the same trace columns as the first");
+    flown_.push_back({std::move(next), t});
+  }
+
   struct Flown {
     std::unique_ptr<Controller> controller;
     double from;
@@ -82,6 +92,7 @@ class ReconfiguringController final : public Controller {
   Builder build_;
   std::vector<Flown> flown_;
   std::size_t reconfigured_ = 0;
+  model::RotorFailure flying_set_;  // the stopped set the flying controller is designed for
 };
 
 }  // namespace hexmpc::sim

@@ -133,6 +133,23 @@ TEST(ReconfiguringController, TheIsolatedSetsControllerFliesFromTheIsolation) {
   }
 }
 
+TEST(ReconfiguringController, APartialLossLeavesTheFlyingControllerAlone) {
+  // A loss of efficiency above stop_below is isolated (reported) but stops no rotor: the
+  // controller's model has no efficiency to take, so no new controller starts.
+  int built = 0;
+  WrenchDetectorSettings s;
+  s.threshold = 2.0;
+  const model::Airframe a;
+  const Flight f = fly({{0.1, {4}, FailureKind::efficiency, 0.5, 0.0}}, 0.2, s, [&](const Isolation&) {
+    ++built;
+    return std::make_unique<Hover>(Thrusts::Constant(a.hover_thrust_six()), 1.0);
+  });
+  ASSERT_EQ(f.isolations.size(), 1u);
+  EXPECT_EQ(f.isolations[0].stopped.working_count(), 6);
+  EXPECT_EQ(built, 0);
+  EXPECT_EQ(f.reconfigurations, 0u);
+}
+
 TEST(WrenchDetector, SettingsOutOfRangeNameTheirField) {
   WrenchDetectorSettings s;
   s.threshold = 0.0;
