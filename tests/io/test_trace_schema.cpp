@@ -15,6 +15,7 @@
 #include "sim/closed_loop.hpp"
 #include "sim/sensors.hpp"
 #include "sim/switching_controller.hpp"
+#include "sim/wrench_detector.hpp"
 #include "solver/solver_settings.hpp"
 #include "support/cli.hpp"
 
@@ -113,6 +114,11 @@ std::string render_trace_columns_doc() {
   every.gmres_tolerance = 0.1;
   sim::SensorSettings sensors;
   sensors.ideal = false;
+  sim::SensorSettings accelerometer = sensors;
+  accelerometer.has_accelerometer = true;
+  const sim::TraceSchema with_accelerometer = sim::sensor_columns(accelerometer);
+  sim::TraceSchema detector{sim::SwitchingController::switch_column()};
+  for (const auto& c : sim::WrenchDetector::columns()) detector.push_back(c);
   struct Producer {
     const char* when;
     sim::TraceSchema columns;
@@ -122,13 +128,19 @@ std::string render_trace_columns_doc() {
       {"always", sim::plant_state_columns()},
       {"always", sim::rotor_columns()},
       {"with `/sensors`", sim::sensor_columns(sensors)},
+      {"with `/sensors/accelerometer`",
+       sim::TraceSchema(with_accelerometer.begin() + static_cast<long>(sim::sensor_columns(sensors).size()),
+                        with_accelerometer.end())},
       {"with `/plant/disturbance`", sim::disturbance_columns(true)},
       {"C/GMRES (`fischer_burmeister` bounds: `u*_dummy` hold nu_lo, in 1/N); with corrections "
        "(`safeguard_corrections` > 0 or `method` converged) `newton_steps`, `corrected_opt_error`; with "
        "`gmres_tolerance` > 0 `gmres_iterations`; with `shooting` multiple `shooting_defect`; with "
        "`prediction_diagnostics` the last three",
        sim::cgmres_trace_columns(every, "N")},
-      {"with a controller switch (Sec. 5)", {sim::SwitchingController::switch_column()}}};
+      {"with a controller switch (Sec. 5)", {sim::SwitchingController::switch_column()}},
+      {"with `/detector` (which controller flies, then the wrench detector's statistics; the oracle has "
+       "none)",
+       detector}};
   std::ostringstream md;
   md << "# trace.csv columns\n\n"
      << "Generated from the producers' tables (src/sim/trace_schema.hpp, src/sim/cgmres_report.cpp) by\n"
