@@ -125,3 +125,30 @@ def test_one_controller_in_two_threads_is_refused_not_a_crash():
         t.join()
     assert set(outcomes) <= {"ok", "busy", "late", "diverged"}, set(outcomes)
     assert "ok" in outcomes
+
+
+def test_a_python_loop_with_the_detector_reproduces_hexmpc_run():
+    """Issue 27: the detector is fed step by step (Plant.accelerometer into Controller.update) and
+    reconfigures as `hexmpc run` does: the same isolation, the same trace to 1e-12."""
+    scenario = config("detection/fto.json")
+    sets = {"/simulation/duration": 5.6}
+    reference = hexmpc.run(scenario, set=sets)
+    plant = hexmpc.Plant(scenario, set=sets)
+    ctrl = hexmpc.Controller(scenario, set=sets)
+    with pytest.raises(ValueError, match="specific_force=plant.accelerometer"):
+        ctrl.reset(plant.t, plant.state)
+    states = []
+    u = ctrl.reset(plant.t, plant.measure(), specific_force=plant.accelerometer)
+    while True:
+        states.append(plant.state)
+        if plant.done:
+            break
+        plant.step(u)
+        u = ctrl.update(plant.t, plant.measure(), specific_force=plant.accelerometer)
+    isolations = ctrl.isolations
+    assert [i["stopped_rotors"] for i in isolations] == [[6]]
+    assert 5.0 < isolations[0]["t"] <= 5.05
+    expected = reference.summary["detection"]["isolations"]
+    assert isolations[0]["t"] == pytest.approx(expected[0]["t"], abs=1e-12)
+    tr = reference.trace
+    np.testing.assert_allclose(np.array(states), np.column_stack([tr[c] for c in STATE]), rtol=0, atol=1e-12)

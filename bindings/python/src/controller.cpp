@@ -17,6 +17,7 @@
 #include "sim/actuators.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/disturbances.hpp"
+#include "sim/failure_detector.hpp"
 #include "sim/plant.hpp"
 #include "sim/sensors.hpp"
 
@@ -68,15 +69,16 @@ class Controller {
   }
 
   /// A fresh controller: the start-up solve of (17) at t0 from x0 (step 1) and its command.
-  Thrusts reset(double t0, const State& x0) {
+  Thrusts reset(double t0, const State& x0, const std::optional<Vec3>& specific_force) {
     const auto lock = claim(busy_, "Controller.reset");
     controller_ = io::build_controller(plan_);
     started_ = false;
-    return step(t0, x0);
+    last_command_ = Thrusts::Zero();
+    return step(t0, x0, specific_force);
   }
 
   /// The command for the sample starting at t from the measured state x (steps 2-4).
-  Thrusts update(double t, const State& x) {
+  Thrusts update(double t, const State& x, const std::optional<Vec3>& specific_force) {
     const auto lock = claim(busy_, "Controller.update");
     if (!started_)
       throw py::value_error(
@@ -85,10 +87,25 @@ class Controller {
       throw py::value_error("Controller.update: " + at_time(t) + " is not after the last sample's " +
                             at_time(t_));
     }
-    return step(t, x);
+    return step(t, x, specific_force);
   }
 
   const io::Scenario& scenario() const { return s_; }
+  /// The detector's isolations so far (a list of dicts), None without a /detector.
+  py::object isolations() const {
+    const sim::FailureDetector* d = controller_->detector();
+    if (!d) return py::none();
+    py::list out;
+    for (const auto& iso : d->isolations()) {
+      py::dict e;
+      e["t"] = iso.t;
+      e["stopped_rotors"] = iso.stopped.stopped_rotors();
+      e["efficiency"] = std::vector<double>(iso.efficiency.begin(), iso.efficiency.end());
+      e["statistic"] = iso.statistic;
+      out.append(e);
+    }
+    return out;
+  }
   const sim::ControlOutput& last() const { return out_; }
   double t() const { return t_; }
   bool started() const { return started_; }
@@ -113,17 +130,27 @@ class Controller {
   }
 
  private:
-  Thrusts step(double t, const State& x) {
+  Thrusts step(double t, const State& x, const std::optional<Vec3>& specific_force) {
+    sim::FailureDetector* detector = controller_->detector();
+    if (detector && !specific_force) {
+      throw py::value_error(
+          "this scenario's controller reconfigures on its /detector's isolations: pass "
+          "specific_force=plant.accelerometer (the accelerometer's reading at this sample)");
+    }
     sim::ControlOutput out;
     std::vector<double> extra(columns_.size(), 0.0);
     {
       py::gil_scoped_release release;
+      // As the closed loop does (sim/closed_loop.cpp): the detector sees this sample's readings and
+      // the command of the sample that ended here, before the controller is asked.
+      if (detector) detector->observe({t, &x, &*specific_force, &last_command_});
       out = controller_->control(t, x);
       sim::RowCursor cursor(extra.data(), extra.size());
       controller_->trace_values(cursor);
       cursor.finish();
     }
     out_ = std::move(out);
+    last_command_ = out_.thrusts;
     extra_ = std::move(extra);
     started_ = true;
     t_ = t;
@@ -152,6 +179,7 @@ class Controller {
   std::string name_;
   bool started_ = false;
   double t_ = -std::numeric_limits<double>::infinity();
+  Thrusts last_command_ = Thrusts::Zero();
 };
 
 /// The scenario's true vehicle (/plant) under the actuators' saturation, with its sensors and
@@ -174,6 +202,8 @@ class Plant {
     k_ = 0;
     measured_ = false;
     applied_ = Thrusts::Zero();
+    true_specific_force_ = plant_->specific_force(Thrusts::Zero(), disturbances_->force());  // before t = 0
+    specific_force_ = Vec3::Zero();
     snapshot();
     return state_;
   }
@@ -200,7 +230,14 @@ class Plant {
           "Plant.measure: already measured at this sample (the sensors draw their noise once per sample)");
     }
     measured_ = true;
-    return sensors_->measure(t(), state_);
+    const State& reading = sensors_->measure(t(), state_);
+    specific_force_ = sensors_->measure_specific_force(t(), true_specific_force_);
+    return reading;
+  }
+  /// The accelerometer's reading at this sample (after measure()), None without one.
+  py::object accelerometer() const {
+    if (!vehicle_.loop.sensors.has_accelerometer) return py::none();
+    return py::cast(Vec3(specific_force_));
   }
 
   /// Applies the command through the actuators at t_k, holds it with the sample's disturbance
@@ -215,7 +252,10 @@ class Plant {
       throw py::value_error(
           "Plant.step: call Plant.measure() first at every sample (the sensors keep a history)");
     }
-    if (!measured_) sensors_->measure(t(), state_);  // ideal: the history all the same
+    if (!measured_) {  // ideal: the history all the same
+      sensors_->measure(t(), state_);
+      sensors_->measure_specific_force(t(), true_specific_force_);
+    }
     applied_ = actuators_->apply(t(), command);
     if (vehicle_.plant.disturbance.active()) disturbances_->next();
     try {
@@ -226,6 +266,8 @@ class Plant {
     }
     ++k_;
     measured_ = false;
+    if (vehicle_.loop.sensors.has_accelerometer)
+      true_specific_force_ = plant_->specific_force(applied_, disturbances_->force());
     snapshot();
     return state_;
   }
@@ -253,6 +295,7 @@ class Plant {
   State state_ = State::Zero();
   Thrusts applied_ = Thrusts::Zero(), thrusts_ = Thrusts::Zero();
   Vec3 force_ = Vec3::Zero(), torque_ = Vec3::Zero();
+  Vec3 true_specific_force_ = Vec3::Zero(), specific_force_ = Vec3::Zero();
   long steps_ = 0, saturated_ = 0;
 };
 
@@ -270,11 +313,17 @@ attitude model. It is the same solver `hexmpc run` flies. A failed update, or a 
 command, raises NumericalError.)")
       .def(py::init<const py::object&, const py::object&, bool>(), py::arg("scenario"),
            py::arg("set") = py::none(), py::arg("allow_large") = false)
-      .def("reset", &Controller::reset, py::arg("t0"), py::arg("x0"),
-           "A fresh controller: the start-up solve at t0 from x0; returns the six thrusts [N]")
-      .def("update", &Controller::update, py::arg("t"), py::arg("x"),
+      .def("reset", &Controller::reset, py::arg("t0"), py::arg("x0"), py::arg("specific_force") = py::none(),
+           "A fresh controller: the start-up solve at t0 from x0; returns the six thrusts [N]. With a "
+           "/detector, specific_force is the accelerometer's reading (Plant.accelerometer)")
+      .def("update", &Controller::update, py::arg("t"), py::arg("x"), py::arg("specific_force") = py::none(),
            "The six commanded thrusts [N] for the sample starting at t, from the measured state x (one "
-           "C/GMRES update)")
+           "C/GMRES update). With a /detector, its detector first sees x, specific_force and the last "
+           "command, and an isolation reconfigures the controller, as in `hexmpc run`")
+      .def_property_readonly(
+          "isolations", &Controller::isolations,
+          "The detector's isolations so far: dicts {t, stopped_rotors, efficiency, statistic}; "
+          "None without a /detector")
       .def_property_readonly("name", &Controller::name)
       .def_property_readonly(
           "dt", [](const Controller& c) { return c.scenario().controller.dt; },
@@ -337,6 +386,10 @@ saturation, the sensors and the disturbances, one control sample at a time, as `
       .def_property_readonly(
           "disturbance_torque", [](const Plant& p) { return Vec3(p.torque()); },
           "The last step's external torque (body frame) [N m]")
+      .def_property_readonly(
+          "accelerometer", &Plant::accelerometer,
+          "The accelerometer's reading of this sample's measure() [m/s^2, body axes], None "
+          "without /sensors/accelerometer")
       .def_property_readonly("integrator_steps", &Plant::integrator_steps, "CVODE's internal steps so far")
       .def_property_readonly("saturated_samples", &Plant::saturated_samples,
                              "Steps in which the actuators clipped a working rotor's command");
