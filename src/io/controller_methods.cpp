@@ -62,7 +62,9 @@ double controller_memory_bytes(const ControllerPlan& plan) {
   };
   if (plan.detector && plan.nominal && plan.detector->spec_for) {
     // The nominal controller and one for each isolation (at most three stopped rotors, so three).
-    return bytes(*plan.nominal) + 3.0 * bytes(plan.primary);
+    ControllerSpec largest = plan.primary;  // one rotor stopped: the largest decision layout
+    largest.rotors = model::RotorFailure::stopped({6});
+    return bytes(*plan.nominal) + 3.0 * bytes(largest);
   }
   if (!plan.nominal) return bytes(plan.primary);
   if (!plan.switch_time) return bytes(*plan.nominal);  // NO: the nominal controller alone

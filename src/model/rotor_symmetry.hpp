@@ -3,7 +3,8 @@
 // one of the paper's seven cases (Sec. 2.2) under one of the 12 symmetries of the hexagon, the
 // rotations by k x 60 degrees and the reflections. An element that maps odd rotors (spin +1,
 // Eq. 3) onto even ones flips every rotor's spin relative to its new place: the image then flies
-// as the mirror image of the case, its yaw direction reversed. One that keeps the spins' pattern
+// as a mirror image, its yaw direction reversed (of the case, or, for the chiral shape of case 6,
+// of the case's mirror twin, which no exact symmetry maps onto it). One that keeps the spins' pattern
 // maps the case onto itself as a rigid motion (a rotation by 120 or 240 degrees), or as a mirror
 // whose own reflection cancels the flip.
 //

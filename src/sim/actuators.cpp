@@ -5,7 +5,7 @@ namespace hexmpc::sim {
 model::RotorFailure stopped_by(const std::vector<FailureEvent>& events) {
   std::vector<int> rotors;
   for (const auto& e : events) {
-    if (e.kind == FailureKind::stop || (e.kind == FailureKind::efficiency && e.efficiency == 0.0))
+    if (e.kind != FailureKind::efficiency || e.efficiency == 0.0)
       rotors.insert(rotors.end(), e.rotors.begin(), e.rotors.end());
   }
   std::sort(rotors.begin(), rotors.end());

@@ -38,8 +38,8 @@ struct FailureEvent {
   double thrust = 0.0;      // stuck: the thrust it gives [N]
 };
 
-/// The rotors a list of events stops (kind stop, or an efficiency of 0): what a controller told
-/// of the failure is designed for.
+/// The rotors a list of events stops (kind stop, an efficiency of 0, or stuck: a stuck rotor's
+/// thrust is no input a controller can use): what a controller told of the failure is designed for.
 model::RotorFailure stopped_by(const std::vector<FailureEvent>& events);
 
 struct SaturationStats {

@@ -128,10 +128,9 @@ RunRecord run_closed_loop(const PlantSettings& p, Actuators& actuators, Controll
   Disturbances disturbances(p.disturbance, s.dt);
   const long samples = sample_count(s);
   Controller::State x = x0;
-  // Just before t = 0 no rotor has been commanded: the external force alone.
-  Vec3 true_specific_force = s.sensors.has_accelerometer
-                                 ? plant.specific_force(Thrusts::Zero(), disturbances.force())
-                                 : Vec3::Zero();
+  Vec3 true_specific_force = Vec3::Zero();  // just before the next sample, under the held inputs
+  const Vec3 no_force = Vec3::Zero();
+  Vec3 first_force = Vec3::Zero();  // the accelerometer's reading at t = 0
   FailureDetector* const detector = controller.detector();
   Thrusts last_command = Thrusts::Zero();
   for (long k = 0; k <= samples; ++k) {
@@ -139,20 +138,25 @@ RunRecord run_closed_loop(const PlantSettings& p, Actuators& actuators, Controll
     rec.metrics.add(t, x);
     for (auto& w : rec.windows) w.add(t, x);
     const Controller::State& reading = sensors.measure(t, x);
-    const Vec3& specific_force = sensors.measure_specific_force(t, true_specific_force);
+    // Before t = 0 the accelerometer reads the rotors spun up to their first command, as the
+    // plant's rotors start (sim/plant.hpp); so at k = 0 it is read after the command, and the
+    // detector's first call takes only its start from the gyro.
+    const Vec3& specific_force = k == 0 ? no_force : sensors.measure_specific_force(t, true_specific_force);
     if (detector) detector->observe({t, &reading, &specific_force, &last_command});
     const ControlOutput cmd = controller.control(t, reading);
     last_command = cmd.thrusts;
     const Thrusts applied = actuators.apply(t, cmd.thrusts);  // the rotors' set-points
     const Thrusts thrust = plant.rotor_thrusts(applied);      // what they produce at t
     if (disturbed) disturbances.next();
+    if (k == 0 && s.sensors.has_accelerometer)
+      first_force = sensors.measure_specific_force(t, plant.specific_force(applied, disturbances.force()));
 
     if (trace) {
-      write_row(
-          *trace, row,
-          {t, x, thrust, cmd.thrusts, log_reading ? &reading : nullptr,
-           s.sensors.has_accelerometer ? &specific_force : nullptr, disturbed ? &disturbances : nullptr},
-          controller);
+      write_row(*trace, row,
+                {t, x, thrust, cmd.thrusts, log_reading ? &reading : nullptr,
+                 s.sensors.has_accelerometer ? (k == 0 ? &first_force : &specific_force) : nullptr,
+                 disturbed ? &disturbances : nullptr},
+                controller);
     }
 
     rec.outcome.t = t;

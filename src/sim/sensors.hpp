@@ -87,8 +87,9 @@ class Sensors {
   const State& measure(double t, const State& x);
 
   /// The accelerometer's reading at control sample t, from the true specific force just before t
-  /// (CvodePlant::specific_force under the inputs held over the sample that ends at t). Call once
-  /// per sample after measure(). A sample instant s of the accelerometer's clock reads the value
+  /// (CvodePlant::specific_force under the inputs held over the sample that ends at t; at t = 0,
+  /// under the first command: the rotors start spun up to it). Call once per sample after
+  /// measure(). A sample instant s of the accelerometer's clock reads the value
   /// of the first control sample at or after s (the thrust is held over each sample); before the
   /// first instant (t < delay) it reads the value at t = 0.
   const Vec3& measure_specific_force(double t, const Vec3& f);

@@ -102,6 +102,10 @@ bool WrenchDetector::observe(const DetectorInput& in) {
       kRotorCount - (isolations_.empty() ? kRotorCount : isolations_.back().stopped.working_count());
   if (stopped >= s_.max_stopped) return false;  // nothing more it may isolate
   Isolation iso = isolate(in.t);
+  for (int i = 0; i < kRotorCount; ++i) {  // its lag state too: the isolated rotor has been losing thrust
+    const auto k = static_cast<std::size_t>(i);
+    predicted_[i] = efficiency_[k] > 0.0 ? predicted_[i] * iso.efficiency[k] / efficiency_[k] : 0.0;
+  }
   for (int i = 0; i < kRotorCount; ++i)
     efficiency_[static_cast<std::size_t>(i)] = iso.efficiency[static_cast<std::size_t>(i)];
   isolations_.push_back(iso);

@@ -12,13 +12,13 @@
 //
 // Decision: the statistic g = || [r_T / thrust_scale, r / torque_scale] || over the threshold for
 // `persistence` seconds. Isolation: every hypothesis of 1 to 3 rotors not yet stopped is fitted by
-// least squares, residual ~ -sum_i B_i u_i delta_i with each loss delta_i in [0, 1]. The fewest
-// rotors whose best set leaves a misfit within `misfit_floor` (noise: a healthy flight's statistic)
-// are taken; when no size does, a larger set is taken only when it leaves less than
-// 1 / hypothesis_margin of the best smaller set's misfit.
-// An efficiency 1 - delta below `stop_below` counts as a stop. After an isolation the observer
-// restarts from the reading, with the isolated efficiencies in its prediction, and watches for the
-// next failure.
+// least squares (projected: a loss outside [0, 1] is clamped and the rest solved again, at most
+// three passes, close to but not always the bounded optimum), residual ~ -sum_i B_i u_i delta_i with each
+// loss delta_i in [0, 1]. The fewest rotors whose best set leaves a misfit within `misfit_floor` (noise: a
+// healthy flight's statistic) are taken; when no size does, a larger set is taken only when it leaves less
+// than 1 / hypothesis_margin of the best smaller set's misfit. An efficiency 1 - delta below `stop_below`
+// counts as a stop. After an isolation the observer restarts from the reading, with the isolated efficiencies
+// in its prediction, and watches for the next failure.
 //
 // One sample cannot separate every multi-rotor hypothesis: the effectiveness matrix is 4 x 6, so
 // any three rotors' columns can fit most residuals. The hypothesis margin favours the fewest

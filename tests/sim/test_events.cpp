@@ -46,8 +46,9 @@ TEST(Actuators, EventsActFromTheirTimesEachAsItsKindSays) {
   high[2] = 9.0;
   EXPECT_DOUBLE_EQ(act.apply(3.0, high)[2], 0.6 * 6.0);
   EXPECT_EQ(act.saturation().max_violation_rotor, 3);
-  // What a controller told of the failure is designed for: the stopped rotors only.
-  EXPECT_EQ(act.failure().stopped_rotors(), std::vector<int>({6}));
+  // What a controller told of the failure is designed for: the stopped rotors and the stuck one
+  // (its thrust is no input the controller has), not the one that lost efficiency.
+  EXPECT_EQ(act.failure().stopped_rotors(), std::vector<int>({1, 6}));
   EXPECT_EQ(stopped_by({{0.0, {2}, FailureKind::efficiency, 0.0, 0.0}, {1.0, {4}, FailureKind::stop, 0, 0}})
                 .stopped_rotors(),
             std::vector<int>({2, 4}));

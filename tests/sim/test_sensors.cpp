@@ -240,8 +240,10 @@ TEST(ClosedLoopSensing, TheAccelerometerReadsTheSpecificForceOfTheThrustHeldOver
   ASSERT_EQ(col("acc_z"), 29u + 15u);
   ASSERT_EQ(trace.columns.size(), 29u + 16u);
   const double g = a.gravity();
-  EXPECT_EQ(trace.rows[0][col("acc_z")], 0.0);         // before t = 0 no rotor was commanded
-  EXPECT_NEAR(trace.rows[1][col("acc_z")], 0.0, 0.0);  // 1 ms is no 500 Hz instant: the 0 s value held
+  // t = 0 reads the rotors spun up to their first command (as the plant's rotors start); 1 ms is no
+  // 500 Hz instant: the 0 s value held.
+  EXPECT_NEAR(trace.rows[0][col("acc_z")], g, 1e-12);
+  EXPECT_NEAR(trace.rows[1][col("acc_z")], g, 1e-12);
   EXPECT_NEAR(trace.rows[2][col("acc_z")], g, 1e-12);
   EXPECT_NEAR(trace.rows[99][col("acc_z")], g, 1e-12);
   EXPECT_NEAR(trace.rows[100][col("acc_z")], g, 1e-12);  // the sample that ends at 0.1 s flew six rotors

@@ -49,7 +49,8 @@ struct Flight {
 };
 
 Flight fly(const std::vector<FailureEvent>& events, double duration,
-           const WrenchDetectorSettings& settings = {}, ReconfiguringController::Builder build = nullptr) {
+           const WrenchDetectorSettings& settings = {}, ReconfiguringController::Builder build = nullptr,
+           double sensor_delay = 0.0, double rotor_lag = 0.0) {
   const model::Airframe a;
   Actuators act(events, a.u_min(), a.u_max(), StoppedThrust::zero);
   auto detector = std::make_unique<WrenchDetector>(a, settings, 1e-3);
@@ -57,7 +58,11 @@ Flight fly(const std::vector<FailureEvent>& events, double duration,
   ReconfiguringController c(std::make_unique<Hover>(Thrusts::Constant(a.hover_thrust_six())),
                             std::move(detector), std::move(build));
   Flight f;
-  f.record = run_closed_loop(a, act, c, level(), loop(duration), {}, &f.trace);
+  ClosedLoopSettings cl = loop(duration);
+  cl.sensors.delay = sensor_delay;
+  PlantSettings plant = PlantSettings::ideal(a.parameters());
+  plant.rotors.time_constant = rotor_lag;
+  f.record = run_closed_loop(plant, act, c, level(), cl, {}, &f.trace);
   f.isolations = d->isolations();
   f.alarms = d->alarms();
   f.max_statistic = d->statistic();
@@ -148,6 +153,40 @@ TEST(ReconfiguringController, APartialLossLeavesTheFlyingControllerAlone) {
   EXPECT_EQ(f.isolations[0].stopped.working_count(), 6);
   EXPECT_EQ(built, 0);
   EXPECT_EQ(f.reconfigurations, 0u);
+}
+
+TEST(WrenchDetector, DelayedSensorsRaiseNoAlarmAtStartUp) {
+  // With every reading 10 ms old, the accelerometer reads its t = 0 value for 10 ms: the rotors
+  // spun up to their first command, so no thrust residual (it read no thrust before: a residual of
+  // m g that isolated a rotor of a healthy hover).
+  const Flight f = fly({}, 0.2, {}, nullptr, 0.010);
+  EXPECT_TRUE(f.alarms.empty());
+  EXPECT_TRUE(f.isolations.empty());
+  EXPECT_LT(f.max_statistic, 1e-6);
+}
+
+TEST(WrenchDetector, WithARotorLagTheStoppedRotorAndNoOtherIsIsolated) {
+  // Plant and detector with a 30 ms rotor lag. A stopped rotor's thrust decays through the lag, so
+  // the isolation sees a loss still growing: rotor 6 is isolated, alone, within 50 ms, as a loss
+  // (about 0.4 of its thrust left; the rest that decays after it stays below the threshold, a
+  // limit of the detector with a lag). The detector's own lag state follows the isolation, so a
+  // second stop is isolated with rotor 6 and no rotor that did not fail.
+  WrenchDetectorSettings s;
+  s.rotor_time_constant = 0.03;
+  const Flight one = fly({{0.1, {6}, FailureKind::stop, 0.0, 0.0}}, 0.3, s, nullptr, 0.0, 0.03);
+  ASSERT_GE(one.isolations.size(), 1u);
+  EXPECT_LE(one.isolations[0].t - 0.1, 0.05);
+  EXPECT_LT(one.isolations[0].efficiency[5], 0.6);
+  for (const auto& i : one.isolations) {
+    for (int r = 1; r <= 5; ++r) EXPECT_EQ(i.efficiency[static_cast<std::size_t>(r - 1)], 1.0) << i.t;
+  }
+  const Flight two = fly({{0.1, {6}, FailureKind::stop, 0.0, 0.0}, {0.2, {3}, FailureKind::stop, 0.0, 0.0}},
+                         0.3, s, nullptr, 0.0, 0.03);
+  ASSERT_GE(two.isolations.size(), 2u);
+  EXPECT_EQ(two.isolations.back().stopped.stopped_rotors(), std::vector<int>({3, 6}));
+  for (const auto& i : two.isolations) {
+    for (int r : i.stopped.stopped_rotors()) EXPECT_TRUE(r == 3 || r == 6) << i.t;
+  }
 }
 
 TEST(WrenchDetector, SettingsOutOfRangeNameTheirField) {

@@ -92,7 +92,8 @@ class Controller {
 
   const io::Scenario& scenario() const { return s_; }
   /// The detector's isolations so far (a list of dicts), None without a /detector.
-  py::object isolations() const {
+  py::object isolations() {
+    const auto lock = claim(busy_, "Controller.isolations");
     const sim::FailureDetector* d = controller_->detector();
     if (!d) return py::none();
     py::list out;
@@ -132,7 +133,8 @@ class Controller {
  private:
   Thrusts step(double t, const State& x, const std::optional<Vec3>& specific_force) {
     sim::FailureDetector* detector = controller_->detector();
-    if (detector && !specific_force) {
+    const bool needs_force = plan_.detector && !plan_.detector->oracle;
+    if (needs_force && !specific_force) {
       throw py::value_error(
           "this scenario's controller reconfigures on its /detector's isolations: pass "
           "specific_force=plant.accelerometer (the accelerometer's reading at this sample)");
@@ -143,7 +145,8 @@ class Controller {
       py::gil_scoped_release release;
       // As the closed loop does (sim/closed_loop.cpp): the detector sees this sample's readings and
       // the command of the sample that ended here, before the controller is asked.
-      if (detector) detector->observe({t, &x, &*specific_force, &last_command_});
+      const Vec3 none = Vec3::Zero();
+      if (detector) detector->observe({t, &x, specific_force ? &*specific_force : &none, &last_command_});
       out = controller_->control(t, x);
       sim::RowCursor cursor(extra.data(), extra.size());
       controller_->trace_values(cursor);
