@@ -3,10 +3,10 @@
 #include <cmath>
 
 #include "io/errors.hpp"
+#include "io/paper_tables.hpp"
 #include "io/recovery_judge.hpp"
 #include "io/scenario_sections.hpp"
 #include "model/errors.hpp"
-#include "model/rotor_symmetry.hpp"
 
 namespace hexmpc::io {
 
@@ -30,19 +30,28 @@ ResolvedYawRate resolve(const Scenario& s, const YawRateReference& in, const mod
   y.w3bar = in.w3bar;
   y.t_mid = in.t_mid;
   if (!in.enabled || !in.from_equilibrium) return y;
-  const equilibrium::Result eq = solution ? *solution
-                                          : equilibrium::solve_dynamic_equilibrium(
-                                                model::Airframe(s.airframe), rotors, equilibrium::Settings{});
+  // An image of case 6 or 7 takes the case's own solution (scenario.hpp's YawRateReference).
+  const bool of_case = in.equilibrium_of_case > 0;
+  const model::RotorFailure solved_for =
+      of_case ? model::RotorFailure::paper_case(in.equilibrium_of_case) : rotors;
+  const equilibrium::Result eq = solution && !of_case
+                                     ? *solution
+                                     : equilibrium::solve_dynamic_equilibrium(
+                                           model::Airframe(s.airframe), solved_for, equilibrium::Settings{});
   y.equilibrium = {{"status", equilibrium::to_string(eq.status)}, {"message", eq.message}};
+  if (of_case) {
+    y.equilibrium["of_case"] = in.equilibrium_of_case;
+    y.equilibrium["reversed"] = in.reversed;
+  }
   if (eq.status != equilibrium::Status::found) {
     throw InputError(s.source, "/cost/yaw_rate_reference/w3bar",
                      "\"equilibrium\" asked for, but the Appendix B solver found none: " + eq.message);
   }
-  y.w3bar = eq.w3bar;
-  y.equilibrium["w3bar"] = eq.w3bar;
+  y.w3bar = in.reversed ? -eq.w3bar : eq.w3bar;
+  y.equilibrium["w3bar"] = y.w3bar;
   y.equilibrium["roll"] = eq.phi;
   y.equilibrium["pitch"] = eq.theta;
-  y.equilibrium["psi_dot"] = eq.psi_dot;
+  y.equilibrium["psi_dot"] = in.reversed ? -eq.psi_dot : eq.psi_dot;  // roll, pitch, thrusts: of_case's
   y.equilibrium["J_de"] = eq.j_de;
   y.equilibrium["thrusts"] = std::vector<double>(eq.thrusts.data(), eq.thrusts.data() + 6);
   return y;
@@ -116,36 +125,25 @@ std::vector<std::string> feasibility_warnings(const Scenario& s) {
 namespace {
 
 /// The controller for a set of stopped rotors a detector isolated: /cost's when it is the set /cost
-/// is designed for, else the defaults of the paper case it is a symmetry image of. A yaw-rate reference that
-/// needs an Appendix B solution the solver cannot find is left out (the controller then holds the yaw rate at
-/// 0); a default reference's sigmoid (22) is shifted to rise from the isolation time t.
+/// is designed for, else the set's defaults (the paper case it is an image of, io/paper_tables.hpp's
+/// set_design) with the recommended yaw rate of configs/recommended/: case 6's class spins at -11.2
+/// rad/s (negated for a mirror image), not at its Appendix B rate, which the forward-Euler prediction
+/// at N = 50 does not follow (paper-notes). A yaw-rate reference that needs an Appendix B solution the
+/// solver cannot find is left out (the controller then holds the yaw rate at 0); a default
+/// reference's sigmoid (22) is shifted to rise from the isolation time t.
 ControllerSpec isolated_set_spec(const Scenario& s, const ResolvedYawRate& yaw,
                                  const model::RotorFailure& rotors, double t) {
   const double alpha = s.detector.alpha;
   if (rotors.stopped_rotors() == s.failure.rotors.stopped_rotors())
     return controller_spec(s, s.cost, rotors, yaw, "/controller", alpha);
-  // The defaults of the paper case the set is an image of (Tables 1-3), carried onto the set's
-  // rotors by the hexagon's symmetry (model/rotor_symmetry.hpp); a spinning case's yaw rate comes
-  // from the Appendix B solution of the set itself (the inertia is not symmetric).
-  CostSection cost;
-  if (rotors.working_count() == kRotorCount) {
-    cost = sections::read_cost(ObjectReader(json::object(), s.source, "/cost"), s.airframe, FailureSection{});
-  } else {
-    const model::CaseSymmetry map = model::case_symmetry(rotors);
-    FailureSection f;
-    f.paper_case = map.paper_case;
-    f.rotors = model::RotorFailure::paper_case(map.paper_case);
-    const CostSection of_case =
-        sections::read_cost(ObjectReader(json::object(), s.source, "/cost"), s.airframe, f);
-    cost = of_case;
-    for (std::size_t i = 0; i < kRotorCount; ++i) {
-      const auto j = static_cast<std::size_t>(map.rotor_of_case[i] - 1);
-      cost.input_weights[j] = of_case.input_weights[i];
-      cost.dummy_weights[j] = of_case.dummy_weights[i];
-      cost.input_reference[j] = of_case.input_reference[i];
-    }
-    if (cost.yaw_rate.enabled && map.paper_case != rotors.matching_paper_case())
-      cost.yaw_rate.from_equilibrium = true;
+  FailureSection f;
+  f.rotors = rotors;
+  CostSection cost = sections::read_cost(ObjectReader(json::object(), s.source, "/cost"), s.airframe, f);
+  const SetDesign sd = set_design(rotors, s.airframe.mass, s.airframe.gravity);
+  if (sd.symmetry.paper_case == 6) {
+    cost.yaw_rate.from_equilibrium = false;
+    cost.yaw_rate.equilibrium_of_case = 0;
+    cost.yaw_rate.w3bar = (sd.symmetry.yaw_reversed ? -1.0 : 1.0) * kRecommendedCase6YawRate;
   }
   ResolvedYawRate y;
   try {

@@ -4,6 +4,8 @@
 // Eq. (22) with w3bar = -11.2 rad/s for case 4 (Sec. 3.3).
 #include <array>
 
+#include "model/rotor_symmetry.hpp"
+
 namespace hexmpc::io {
 
 struct PaperCaseDesign {
@@ -19,5 +21,19 @@ struct PaperCaseDesign {
 PaperCaseDesign paper_case_design(int failure_case, double mass, double gravity);
 
 inline constexpr double kPaperCase4YawRate = -11.2;  // rad/s, Sec. 3.3
+/// configs/recommended/case6.json's w3bar: case 6 at case 4's rate, since its Appendix B rate (-56.6
+/// rad/s, 1.1 rad per prediction step at N = 50) defeats the forward-Euler prediction (paper-notes).
+inline constexpr double kRecommendedCase6YawRate = -11.2;  // rad/s
+
+/// The design of a controller for any set of stopped rotors: the paper case's own for none (case 0)
+/// or a case's set; for any other set of one to three, that of the case the set is an image of under
+/// the hexagon's symmetries (model/rotor_symmetry.hpp), each per-rotor value carried to the rotor
+/// that plays its part. `symmetry` is the identity for six rotors and for a case's own set.
+struct SetDesign {
+  PaperCaseDesign design;
+  model::CaseSymmetry symmetry;  // symmetry.paper_case: 0 for six rotors, else the case of the class
+  bool image = false;            // true when the set is not the case's own set
+};
+SetDesign set_design(const model::RotorFailure& stopped, double mass, double gravity);
 
 }  // namespace hexmpc::io

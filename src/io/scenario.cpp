@@ -2,6 +2,7 @@
 
 #include "io/controller_methods.hpp"
 #include "io/json_reader.hpp"
+#include "io/paper_tables.hpp"
 #include "io/scenario_fields.hpp"
 #include "io/scenario_sections.hpp"
 
@@ -38,7 +39,9 @@ Scenario parse_scenario(const json& doc, const std::string& file, const std::fil
   s.controller = read_controller(top.object("controller"), s.airframe, s.failure, base_dir, form);
   s.cost = read_cost(top.object("cost"), s.airframe, s.failure);
   controller_method(s.controller.type).check_cost(s.controller, s.cost, s.failure.rotors, file, "/cost");
-  s.recovery = default_recovery(s.failure.paper_case);
+  // The thresholds of the case the set is (an image of): io/paper_tables.hpp's set_design.
+  s.recovery =
+      default_recovery(set_design(s.failure.rotors, s.airframe.mass, s.airframe.gravity).symmetry.paper_case);
   s.simulation = read_simulation(top.object("simulation"), s.recovery, s.failure_response);
   s.simulation.dt = s.controller.dt;
   if (s.controller.dt > s.simulation.duration) {

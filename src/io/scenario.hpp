@@ -46,6 +46,11 @@ struct YawRateReference {
   bool from_equilibrium = false;  // "equilibrium": computed at start-up by the Appendix B solver
   double w3bar = 0.0;             // final value of Eq. (22) [rad/s]
   double t_mid = 2.0;             // the sigmoid's midpoint in Eq. (22) [s]
+  /// The default of a set that is the image of case 6 or 7 (io/paper_tables.hpp's set_design):
+  /// w3bar is that case's own Appendix B solution, negated when the image is a mirror one. (The
+  /// set's own solve can land on another branch: 42 rad/s for rotors 3 and 4 against case 4's -11.8.)
+  int equilibrium_of_case = 0;
+  bool reversed = false;
 };
 
 struct CostSection {

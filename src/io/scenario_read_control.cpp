@@ -37,20 +37,9 @@ ControllerSection read_controller(ObjectReader r, const model::AirframeParameter
 
 CostSection read_cost(ObjectReader r, const model::AirframeParameters& a, const FailureSection& f) {
   CostSection c;
-  PaperCaseDesign d;
-  if (f.paper_case > 0 || f.rotors.working_count() == 6) {
-    d = paper_case_design(f.paper_case, a.mass, a.gravity);
-  } else {
-    // Any other rotor set: Table 2's case 1 row, unit input weights, mg shared by the working rotors.
-    d = paper_case_design(1, a.mass, a.gravity);
-    const double share = a.mass * a.gravity / f.rotors.working_count();
-    for (int i = 0; i < 6; ++i) {
-      const bool w = f.rotors.is_working(i + 1);
-      d.input_weights[static_cast<std::size_t>(i)] = w ? 1.0 : 0.0;
-      d.dummy_weights[static_cast<std::size_t>(i)] = w ? 0.01 : 0.0;
-      d.input_reference[static_cast<std::size_t>(i)] = w ? share : 0.0;
-    }
-  }
+  // Tables 1-3 of the case, or of the case the set is an image of (io/paper_tables.hpp).
+  const SetDesign sd = set_design(f.rotors, a.mass, a.gravity);
+  const PaperCaseDesign& d = sd.design;
   c.state_weights = d.state_weights;  // the case's defaults, Tables 1-3
   c.input_weights = d.input_weights;
   c.dummy_weights = d.dummy_weights;
@@ -62,11 +51,18 @@ CostSection read_cost(ObjectReader r, const model::AirframeParameters& a, const 
   if (std::abs(qr.norm() - 1.0) > 1e-9)
     r.fail("quaternion_reference", "expected a unit quaternion, norm is " + std::to_string(qr.norm()));
 
-  // Eq. (22). Default: the paper's -11.2 rad/s for case 4; the Appendix B solution for 6 and 7.
+  // Eq. (22). Default: the paper's -11.2 rad/s for case 4; the Appendix B solution for 6 and 7; for an
+  // image of one of them, the case's value, negated when the image is a mirror one (rotor_symmetry.hpp).
   YawRateReference& y = c.yaw_rate;
-  y.enabled = d.spinning && f.paper_case > 0;
-  y.from_equilibrium = y.enabled && f.paper_case != 4;
-  y.w3bar = f.paper_case == 4 ? kPaperCase4YawRate : 0.0;
+  const int design_case = sd.symmetry.paper_case;
+  const double sign = sd.symmetry.yaw_reversed ? -1.0 : 1.0;
+  y.enabled = d.spinning;
+  y.from_equilibrium = y.enabled && design_case != 4;
+  y.w3bar = design_case == 4 ? sign * kPaperCase4YawRate : 0.0;
+  if (y.from_equilibrium && sd.image) {
+    y.equilibrium_of_case = design_case;
+    y.reversed = sd.symmetry.yaw_reversed;
+  }
   if (const json* v = r.get("yaw_rate_reference")) {
     const std::string path = r.child_path("yaw_rate_reference");
     if (v->is_null()) {
@@ -75,6 +71,8 @@ CostSection read_cost(ObjectReader r, const model::AirframeParameters& a, const 
       ObjectReader yr(*v, r.file(), path);
       y.enabled = true;
       if (const json* w = yr.get("w3bar")) {
+        y.equilibrium_of_case = 0;  // a w3bar given is of the set itself
+        y.reversed = false;
         if (w->is_string() && w->get<std::string>() == "equilibrium") {
           y.from_equilibrium = true;
         } else if (w->is_number()) {

@@ -147,16 +147,20 @@ void cost(Table& t) {
   t.section(
        "cost", "", "",
        "Eq. (21); defaults from Tables 1-3 for the failure case (six rotors: Table 7/9's six-rotor row with "
-       "Table 2's case 1 state weights; another rotor set: Table 2's case 1 row, r = 1, r' = 0.01, u_ref = "
-       "mg "
-       "/ working rotors)")
+       "Table 2's case 1 state weights; any other set of stopped rotors: those of the paper case it is a "
+       "symmetry image of, each rotor's values on the rotor that plays its part, "
+       "`src/model/rotor_symmetry.hpp`; "
+       "the recovery rule is the case's too)")
       .fields("/cost", fields::kCost)
       .fields("/cost", fields::kTerminalCost)
-      .key("/cost/yaw_rate_reference", "object or null", "cases 4, 6, 7 only",
+      .key("/cost/yaw_rate_reference", "object or null", "cases 4, 6, 7 and their images only",
            "Eq. (22): x_ref9(t) = w3bar / (1 + exp(-(t - t_mid)))")
       .key("/cost/yaw_rate_reference/w3bar", "number or `\"equilibrium\"`",
-           "-11.2 (case 4), `\"equilibrium\"` (cases 6, 7)",
-           "final yaw rate [rad/s]; `\"equilibrium\"` solves Appendix B at start-up")
+           "-11.2 (case 4), `\"equilibrium\"` (cases 6, 7); an image: its case's value, negated for a mirror "
+           "image",
+           "final yaw rate [rad/s]; `\"equilibrium\"` solves Appendix B at start-up for the set given (the "
+           "default of an image solves it for the case's own set: the image's own solve may land on another "
+           "branch)")
       .key("/cost/yaw_rate_reference/t_mid", "number", "2", "the sigmoid's midpoint [s]");
 }
 

@@ -69,10 +69,13 @@ json cost_json(const CostSection& k) {
   write_fields(j, k, fields::kTerminalCost);
   if (k.yaw_rate.enabled) {
     j["yaw_rate_reference"] = {{"t_mid", k.yaw_rate.t_mid}};
-    if (k.yaw_rate.from_equilibrium)
-      j["yaw_rate_reference"]["w3bar"] = "equilibrium";
-    else
-      j["yaw_rate_reference"]["w3bar"] = k.yaw_rate.w3bar;
+    // The default of an image of case 6 or 7 is written without w3bar: re-read, it is the same default.
+    if (k.yaw_rate.equilibrium_of_case == 0) {
+      if (k.yaw_rate.from_equilibrium)
+        j["yaw_rate_reference"]["w3bar"] = "equilibrium";
+      else
+        j["yaw_rate_reference"]["w3bar"] = k.yaw_rate.w3bar;
+    }
   } else {
     j["yaw_rate_reference"] = nullptr;
   }

@@ -10,7 +10,10 @@
 //
 // The layout is symmetric; the airframe need not be: Table 4's inertia has Ixx != Iyy and products
 // of inertia, so an image is the case only up to the inertia. Weights and references indexed by
-// rotor map exactly; an equilibrium (Appendix B) should be solved for the image itself.
+// rotor map exactly (io/paper_tables.hpp's set_design). The image's own Appendix B solve is no
+// image of the case's: its multi-start lands on other branches (with u_max 12 N, rotors 1 and 6
+// stopped spin at -11.8 rad/s, their image 3 and 4 at +42.4, 1 and 2 at -64.0), so an image takes
+// the case's yaw rate, reversed for a mirror image.
 #include <array>
 
 #include "model/rotors.hpp"
