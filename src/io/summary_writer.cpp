@@ -6,6 +6,7 @@
 
 #include "io/system_info.hpp"
 #include "model/attitude.hpp"
+#include "sim/actuators.hpp"
 #include "sim/controller.hpp"
 #include "sim/failure_detector.hpp"
 
@@ -66,31 +67,6 @@ json controller_json(const RunFacts& f, const ResolvedYawRate& yaw) {
   return j;
 }
 
-// The truth a detector is judged against (issue 27): the rotors stopped and each rotor's
-// efficiency by time t, from the failure events (a stuck rotor counts as efficiency 0 here: it
-// gives no thrust the command controls).
-struct TrueFailure {
-  model::RotorFailure stopped;
-  std::array<double, kRotorCount> efficiency{1, 1, 1, 1, 1, 1};
-  double last_event_t = -1.0;  // < 0: none yet
-};
-TrueFailure true_failure_at(const FailureSection& failure, double t) {
-  TrueFailure out;
-  std::vector<int> stopped;
-  for (const auto& e : failure.events) {
-    if (t < e.time - 1e-9) break;
-    out.last_event_t = e.time;
-    for (int r : e.rotors) {
-      const auto i = static_cast<std::size_t>(r - 1);
-      out.efficiency[i] = e.kind == sim::FailureKind::efficiency ? e.efficiency : 0.0;
-      if (e.kind != sim::FailureKind::efficiency || e.efficiency == 0.0) stopped.push_back(r);
-    }
-  }
-  std::sort(stopped.begin(), stopped.end());
-  out.stopped = model::RotorFailure::stopped(stopped);
-  return out;
-}
-
 // The detector's report: its figures, every alarm, every isolation judged against the events.
 json detection_json(const sim::FailureDetector& d, const FailureSection& failure,
                     double efficiency_tolerance) {
@@ -103,14 +79,16 @@ json detection_json(const sim::FailureDetector& d, const FailureSection& failure
   json isolations = json::array();
   bool all_correct = true;
   for (const auto& iso : d.isolations()) {
-    const TrueFailure truth = true_failure_at(failure, iso.t);
+    // The truth it is judged against: the events by its time (sim/actuators.hpp).
+    const sim::RotorConditions truth = sim::rotor_conditions_at(failure.events, iso.t);
     bool efficiencies_agree = true;
     for (std::size_t i = 0; i < kRotorCount; ++i) {
       if (std::abs(iso.efficiency[i] - truth.efficiency[i]) > efficiency_tolerance)
         efficiencies_agree = false;
     }
     const bool correct = truth.last_event_t >= 0.0 &&
-                         iso.stopped.stopped_rotors() == truth.stopped.stopped_rotors() && efficiencies_agree;
+                         iso.stopped.stopped_rotors() == truth.stopped().stopped_rotors() &&
+                         efficiencies_agree;
     all_correct = all_correct && correct;
     isolations.push_back(
         {{"t", iso.t},
@@ -118,7 +96,7 @@ json detection_json(const sim::FailureDetector& d, const FailureSection& failure
          {"false_alarm", truth.last_event_t < 0.0},
          {"stopped_rotors", iso.stopped.stopped_rotors()},
          {"efficiency", std::vector<double>(iso.efficiency.begin(), iso.efficiency.end())},
-         {"true_stopped_rotors", truth.stopped.stopped_rotors()},
+         {"true_stopped_rotors", truth.stopped().stopped_rotors()},
          {"true_efficiency", std::vector<double>(truth.efficiency.begin(), truth.efficiency.end())},
          {"correct", correct},
          {"statistic", iso.statistic},
@@ -133,9 +111,10 @@ json detection_json(const sim::FailureDetector& d, const FailureSection& failure
   j["first_delay"] = any && first_event >= 0.0 && d.isolations().front().t >= first_event - 1e-9
                          ? json(d.isolations().front().t - first_event)
                          : json(nullptr);
-  j["false_alarms"] = static_cast<long>(std::count_if(
-      d.isolations().begin(), d.isolations().end(),
-      [&](const sim::Isolation& i) { return true_failure_at(failure, i.t).last_event_t < 0.0; }));
+  j["false_alarms"] = static_cast<long>(
+      std::count_if(d.isolations().begin(), d.isolations().end(), [&](const sim::Isolation& i) {
+        return sim::rotor_conditions_at(failure.events, i.t).last_event_t < 0.0;
+      }));
   j["all_correct"] = any && all_correct;
   j["isolation_count"] = static_cast<long>(d.isolations().size());
   j["alarm_count"] = static_cast<long>(d.alarms().size());

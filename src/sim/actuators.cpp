@@ -2,15 +2,30 @@
 
 namespace hexmpc::sim {
 
-model::RotorFailure stopped_by(const std::vector<FailureEvent>& events) {
+model::RotorFailure RotorConditions::stopped() const {
   std::vector<int> rotors;
-  for (const auto& e : events) {
-    if (e.kind != FailureKind::efficiency || e.efficiency == 0.0)
-      rotors.insert(rotors.end(), e.rotors.begin(), e.rotors.end());
-  }
-  std::sort(rotors.begin(), rotors.end());
-  rotors.erase(std::unique(rotors.begin(), rotors.end()), rotors.end());
+  for (int r = 1; r <= kRotorCount; ++r)
+    if (efficiency[static_cast<std::size_t>(r - 1)] == 0.0) rotors.push_back(r);
   return model::RotorFailure::stopped(rotors);
+}
+
+void RotorConditions::advance(const std::vector<FailureEvent>& events, double t) {
+  for (; events_reached < events.size() && event_reached(events[events_reached].time, t); ++events_reached) {
+    const FailureEvent& e = events[events_reached];
+    last_event_t = e.time;
+    for (int r : e.rotors)
+      efficiency[static_cast<std::size_t>(r - 1)] = e.kind == FailureKind::efficiency ? e.efficiency : 0.0;
+  }
+}
+
+RotorConditions rotor_conditions_at(const std::vector<FailureEvent>& events, double t) {
+  RotorConditions c;
+  c.advance(events, t);
+  return c;
+}
+
+model::RotorFailure stopped_by(const std::vector<FailureEvent>& events) {
+  return rotor_conditions_at(events, std::numeric_limits<double>::infinity()).stopped();
 }
 
 Actuators::Actuators(std::vector<FailureEvent> events, double u_min, double u_max, StoppedThrust stopped,
@@ -34,7 +49,7 @@ Actuators::Actuators(const model::RotorFailure& failure, double u_min, double u_
     : Actuators(one_stop(failure, failure_time), u_min, u_max, stopped, settle_time) {}
 
 void Actuators::advance_events(double t) {
-  for (; next_event_ < events_.size() && reached(events_[next_event_].time, t); ++next_event_) {
+  for (; next_event_ < events_.size() && event_reached(events_[next_event_].time, t); ++next_event_) {
     const FailureEvent& e = events_[next_event_];
     for (int r : e.rotors) {
       const auto i = static_cast<std::size_t>(r - 1);

@@ -6,6 +6,7 @@
 // the first event every rotor works.
 #include <algorithm>
 #include <array>
+#include <limits>
 #include <vector>
 
 #include "model/airframe.hpp"
@@ -38,8 +39,29 @@ struct FailureEvent {
   double thrust = 0.0;      // stuck: the thrust it gives [N]
 };
 
-/// The rotors a list of events stops (kind stop, an efficiency of 0, or stuck: a stuck rotor's
-/// thrust is no input a controller can use): what a controller told of the failure is designed for.
+/// Whether an event at event_time acts at sample time t: from the first sample at or after it (the
+/// tolerance absorbs the rounding of sample times k * dt).
+inline bool event_reached(double event_time, double t) { return t >= event_time - 1e-9; }
+
+/// What the events reached so far leave each rotor with, as a controller sees it: the fraction of
+/// its command it gives (1 working, the event's for a loss of efficiency, 0 for a stop or a stuck
+/// rotor: a stuck rotor's thrust is no input a controller can use). The one reading of the events
+/// that the oracle, the summary's judgement of an isolation and stopped_by share.
+struct RotorConditions {
+  std::array<double, kRotorCount> efficiency{1, 1, 1, 1, 1, 1};
+  double last_event_t = -1.0;  // [s] the time of the last event reached; < 0: none yet
+  std::size_t events_reached = 0;
+  /// The rotors of efficiency 0.
+  model::RotorFailure stopped() const;
+  /// Take in the events (in time order) reached by sample time t that are not yet; call with
+  /// increasing t. Allocates nothing.
+  void advance(const std::vector<FailureEvent>& events, double t);
+};
+/// The conditions every event at or before sample time t leaves.
+RotorConditions rotor_conditions_at(const std::vector<FailureEvent>& events, double t);
+
+/// The rotors a list of events stops, at whatever time: what a controller told of the failure is
+/// designed for.
 model::RotorFailure stopped_by(const std::vector<FailureEvent>& events);
 
 struct SaturationStats {
@@ -61,7 +83,7 @@ class Actuators {
 
   /// Whether the first failure has happened by sample time t (it acts from the first sample at or
   /// after its time; the tolerance absorbs the rounding of sample times k * dt).
-  bool failed(double t) const { return !events_.empty() && reached(events_.front().time, t); }
+  bool failed(double t) const { return !events_.empty() && event_reached(events_.front().time, t); }
 
   /// Applied thrusts for a command; updates the saturation statistics. Call with increasing t.
   Thrusts apply(double t, const Thrusts& commanded);
@@ -72,7 +94,6 @@ class Actuators {
   const std::vector<FailureEvent>& events() const { return events_; }
 
  private:
-  static bool reached(double event_time, double t) { return t >= event_time - 1e-9; }
   void advance_events(double t);
 
   std::vector<FailureEvent> events_;

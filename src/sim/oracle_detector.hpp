@@ -19,20 +19,10 @@ class OracleDetector final : public FailureDetector {
 
   std::string name() const override { return "oracle"; }
   bool observe(const DetectorInput& in) override {
-    bool any = false;
-    for (; next_ < events_.size() && in.t >= events_[next_].time - 1e-9; ++next_) {
-      const FailureEvent& e = events_[next_];
-      for (int r : e.rotors) {
-        const auto i = static_cast<std::size_t>(r - 1);
-        efficiency_[i] = e.kind == FailureKind::efficiency ? e.efficiency : 0.0;
-      }
-      any = true;
-    }
-    if (!any) return false;
-    std::vector<int> stopped;
-    for (int r = 1; r <= kRotorCount; ++r)
-      if (efficiency_[static_cast<std::size_t>(r - 1)] == 0.0) stopped.push_back(r);
-    isolations_.push_back({in.t, model::RotorFailure::stopped(stopped), efficiency_, 0.0, 0.0});
+    const std::size_t before = conditions_.events_reached;
+    conditions_.advance(events_, in.t);
+    if (conditions_.events_reached == before) return false;
+    isolations_.push_back({in.t, conditions_.stopped(), conditions_.efficiency, 0.0, 0.0});
     return true;
   }
   const std::vector<Isolation>& isolations() const override { return isolations_; }
@@ -43,8 +33,7 @@ class OracleDetector final : public FailureDetector {
 
  private:
   std::vector<FailureEvent> events_;
-  std::size_t next_ = 0;
-  std::array<double, kRotorCount> efficiency_{1, 1, 1, 1, 1, 1};
+  RotorConditions conditions_;
   std::vector<Isolation> isolations_;
   std::vector<Alarm> alarms_;
 };

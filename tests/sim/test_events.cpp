@@ -54,6 +54,31 @@ TEST(Actuators, EventsActFromTheirTimesEachAsItsKindSays) {
             std::vector<int>({2, 4}));
 }
 
+TEST(RotorConditions, TheEventsReachedByATimeAsAControllerSeesThem) {
+  // The reading the oracle and the summary's judgement of an isolation share: rotor 6 stops at 1 s,
+  // rotor 3 keeps 60% from 2 s, rotor 1 is stuck from 3 s (efficiency 0: no input a controller has).
+  const std::vector<FailureEvent> events{{1.0, {6}, FailureKind::stop, 0.0, 0.0},
+                                         {2.0, {3}, FailureKind::efficiency, 0.6, 0.0},
+                                         {3.0, {1}, FailureKind::stuck, 0.0, 1.5}};
+  const RotorConditions none = rotor_conditions_at(events, 0.999);
+  EXPECT_EQ(none.events_reached, 0u);
+  EXPECT_LT(none.last_event_t, 0.0);
+  EXPECT_EQ(none.stopped().working_count(), 6);
+  // At the first sample at or after an event's time, within the rounding of k * dt.
+  EXPECT_EQ(rotor_conditions_at(events, 1.0 - 1e-12).stopped().stopped_rotors(), std::vector<int>({6}));
+  const RotorConditions two = rotor_conditions_at(events, 2.5);
+  EXPECT_EQ(two.efficiency, (std::array<double, 6>{1, 1, 0.6, 1, 1, 0}));
+  EXPECT_EQ(two.last_event_t, 2.0);
+  EXPECT_EQ(two.stopped().stopped_rotors(), std::vector<int>({6}));
+  // Advanced step by step it ends where the whole list does, and stopped_by is its end.
+  RotorConditions c;
+  for (double t : {0.5, 1.0, 1.7, 2.0, 2.9, 3.0, 4.0}) c.advance(events, t);
+  EXPECT_EQ(c.events_reached, 3u);
+  EXPECT_EQ(c.efficiency, (std::array<double, 6>{0, 1, 0.6, 1, 1, 0}));
+  EXPECT_EQ(c.stopped().stopped_rotors(), std::vector<int>({1, 6}));
+  EXPECT_EQ(stopped_by(events).stopped_rotors(), c.stopped().stopped_rotors());
+}
+
 TEST(Actuators, OneStopEventIsTheFailureOfOneSet) {
   // The /failure form and the event it becomes give the same thrusts at every sample.
   Actuators set(model::RotorFailure::stopped({2, 6}), 0.1, 6.0, StoppedThrust::u_min, 0.0, 0.5);
