@@ -4,7 +4,8 @@
     scripts/detection_report.py RESULTS_DIR [--figure FILE.png]
 
 RESULTS_DIR holds one directory per sweep of configs/sweeps/detection_*.json, each with the
-results.csv `hexmpc sweep` wrote: fto (a), hover_sets (b), partial (c), false_alarms (d),
+results.csv `hexmpc sweep` wrote: fto (a), hover_sets (b) and, if present,
+hover_sets_recommended (b with the recommended controller settings), partial (c), false_alarms (d),
 threshold (e). A sweep that is missing or unfinished is reported as such (its run count).
 """
 import argparse
@@ -80,6 +81,48 @@ def sets_table(r):
         out.append("| %s | %d | %d | %d / %d of %d | %s | %d / %d | %d / %d |" % (
             k[0], k[1], c["runs"], c["correct"], c["correct_held"], c["held"], ms(delays[k]), c["rec_w"],
             c["rec_o"], c["div_w"], c["div_o"]))
+    return out
+
+
+# The paper case each set of stopped rotors is an image of (src/model/rotor_symmetry.hpp): the
+# reflection across body x (rotor r -> 7 - r) first, then the rotation by k x 60 degrees.
+CASE_SETS = {1: (6,), 2: (3, 6), 3: (2, 6), 4: (1, 6), 5: (2, 4, 6), 6: (1, 3, 6), 7: (1, 5, 6)}
+
+
+def case_of(rotors):
+    for c, cs in CASE_SETS.items():
+        for refl in (False, True):
+            for k in range(6):
+                if tuple(sorted(((7 - r if refl else r) - 1 - k) % 6 + 1 for r in cs)) == rotors:
+                    return c
+    return 0
+
+
+def class_table(r):
+    tab = collections.defaultdict(dict)
+    for x in r:
+        f = json.loads(x["failures"])
+        rotors = tuple(sorted(sum((e["rotors"] for e in f), [])))
+        tab[(x["failures"], rotors)][x["detector"]] = x
+    agg = collections.defaultdict(collections.Counter)
+    for (_, rotors), d in tab.items():
+        w, o = d.get("wrench"), d.get("oracle")
+        if not w or not o:
+            continue
+        c = agg[case_of(rotors)]
+        c["runs"] += 1
+        c["correct"] += flag(w, "detection_correct")
+        for tag, x in (("w", w), ("o", o)):
+            c["rec_" + tag] += flag(x, "recovered")
+            c["div_" + tag] += x["status"] == "diverged"
+            c["held_" + tag] += flag(x, "held")
+    out = ["| class (paper case) | runs | isolated correctly | recovered: detector / known at once | "
+           "held (altitude within 0.5 m, 1 m across): detector / known | diverged: detector / known |",
+           "|---|---|---|---|---|---|"]
+    for k in sorted(agg):
+        c = agg[k]
+        out.append("| %d | %d | %d | %d / %d | %d / %d | %d / %d |" % (
+            k, c["runs"], c["correct"], c["rec_w"], c["rec_o"], c["held_w"], c["held_o"], c["div_w"], c["div_o"]))
     return out
 
 
@@ -165,6 +208,13 @@ def main():
     print("\n".join(fto_table(rows(d, "fto"))))
     print("\n## (b) In-flight failures from hover\n")
     print("\n".join(sets_table(rows(d, "hover_sets"))))
+    print("\nBy symmetry class (every set, at once and one by one):\n")
+    print("\n".join(class_table(rows(d, "hover_sets"))))
+    if rows(d, "hover_sets_recommended"):
+        print("\n### (b) with the recommended controller settings\n")
+        print("\n".join(sets_table(rows(d, "hover_sets_recommended"))))
+        print("\nBy symmetry class:\n")
+        print("\n".join(class_table(rows(d, "hover_sets_recommended"))))
     print("\n## (c) Partial losses\n")
     print("\n".join(partial_table(rows(d, "partial"))))
     print("\n## (d) False alarms\n")

@@ -262,6 +262,13 @@ inline const std::array kWrenchDetector{
         "when no set fits within the floor, a set of more rotors is isolated only when its misfit is this "
         "many "
         "times smaller than the best set of fewer (>= 1)"),
+    field<&sim::WrenchDetectorSettings::ambiguity_gap>(
+        "ambiguity_gap", Range::non_negative, 0, 0,
+        "two sets of as many rotors whose misfits differ by less than this are ambiguous (an opposite pair "
+        "gives no wrench at equal thrusts): the isolation waits for them to separate (0: never waits)"),
+    field<&sim::WrenchDetectorSettings::ambiguity_wait>(
+        "ambiguity_wait", Range::non_negative, 0, 0,
+        "the longest an ambiguous isolation waits [s]; then the better fit is taken"),
 };
 
 inline const std::array kOutput{

@@ -100,7 +100,12 @@ json detection_json(const sim::FailureDetector& d, const FailureSection& failure
          {"true_efficiency", std::vector<double>(truth.efficiency.begin(), truth.efficiency.end())},
          {"correct", correct},
          {"statistic", iso.statistic},
-         {"residual_left", iso.residual_left}});
+         {"residual_left", iso.residual_left},
+         {"runner_up_stopped_rotors", iso.runner_up.working_count() == kRotorCount
+                                          ? json(nullptr)
+                                          : json(iso.runner_up.stopped_rotors())},
+         {"runner_up_left", std::isnan(iso.runner_up_left) ? json(nullptr) : json(iso.runner_up_left)},
+         {"ambiguous_for", iso.ambiguous_for}});
   }
   j["isolations"] = isolations;
   j["efficiency_tolerance"] = efficiency_tolerance;
@@ -116,7 +121,19 @@ json detection_json(const sim::FailureDetector& d, const FailureSection& failure
         return sim::rotor_conditions_at(failure.events, i.t).last_event_t < 0.0;
       }));
   j["all_correct"] = any && all_correct;
+  // The last one alone: a failure the controller could not show (a rotor it held at idle) may be
+  // named late, by the isolation of the next one.
+  j["last_correct"] = any && isolations.back().at("correct").get<bool>();
   j["isolation_count"] = static_cast<long>(d.isolations().size());
+  // How close the data came to another set (runner-up misfit minus the chosen one's; null when no
+  // isolation had a runner-up) and the longest an isolation waited on that.
+  double gap = INFINITY, waited = 0.0;
+  for (const auto& iso : d.isolations()) {
+    if (!std::isnan(iso.runner_up_left)) gap = std::min(gap, iso.runner_up_left - iso.residual_left);
+    waited = std::max(waited, iso.ambiguous_for);
+  }
+  j["min_runner_up_gap"] = std::isfinite(gap) ? json(gap) : json(nullptr);
+  j["max_ambiguous_for"] = waited;
   j["alarm_count"] = static_cast<long>(d.alarms().size());
   j["stopped_rotors"] = any ? d.isolations().back().stopped.stopped_rotors() : std::vector<int>{};
   return j;

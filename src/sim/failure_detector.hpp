@@ -6,6 +6,7 @@
 // controller.hpp) then flies the isolated set. The paper assumes the failure known (Sec. 2.2) and
 // names detection as future work (Sec. 6).
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,11 @@ struct Isolation {
   std::array<double, kRotorCount> efficiency{1, 1, 1, 1, 1, 1};
   double statistic = 0.0;      // the test statistic that decided it
   double residual_left = 0.0;  // of the chosen hypothesis, in the statistic's units
+  /// The next-best hypothesis of as many rotors (none: every rotor it could name is in `stopped`)
+  /// and what it left; a runner-up close to residual_left is a set the data could not tell apart.
+  model::RotorFailure runner_up;
+  double runner_up_left = std::numeric_limits<double>::quiet_NaN();
+  double ambiguous_for = 0.0;  // [s] how long the decision waited for the two to separate
 };
 
 /// An alarm: the statistic crossed the threshold (`cleared`: it fell back before the persistence

@@ -22,7 +22,11 @@ class OracleDetector final : public FailureDetector {
     const std::size_t before = conditions_.events_reached;
     conditions_.advance(events_, in.t);
     if (conditions_.events_reached == before) return false;
-    isolations_.push_back({in.t, conditions_.stopped(), conditions_.efficiency, 0.0, 0.0});
+    Isolation iso;
+    iso.t = in.t;
+    iso.stopped = conditions_.stopped();
+    iso.efficiency = conditions_.efficiency;
+    isolations_.push_back(iso);
     return true;
   }
   const std::vector<Isolation>& isolations() const override { return isolations_; }

@@ -26,6 +26,10 @@ void validate(const WrenchDetectorSettings& s) {
     throw ParameterError("/misfit_floor", "expected a misfit >= 0");
   if (!(std::isfinite(s.hypothesis_margin) && s.hypothesis_margin >= 1.0))
     throw ParameterError("/hypothesis_margin", "expected a factor >= 1");
+  if (!(std::isfinite(s.ambiguity_gap) && s.ambiguity_gap >= 0.0))
+    throw ParameterError("/ambiguity_gap", "expected a misfit difference >= 0");
+  if (!(std::isfinite(s.ambiguity_wait) && s.ambiguity_wait >= 0.0))
+    throw ParameterError("/ambiguity_wait", "expected a time >= 0 [s]");
 }
 
 WrenchDetector::WrenchDetector(const model::Airframe& model, const WrenchDetectorSettings& settings,
@@ -48,6 +52,7 @@ void WrenchDetector::restart(const Vec3& w) {
   r_thrust_ = 0.0;
   statistic_ = 0.0;
   alarmed_ = false;
+  ambiguous_since_ = -1.0;
 }
 
 bool WrenchDetector::observe(const DetectorInput& in) {
@@ -90,6 +95,7 @@ bool WrenchDetector::observe(const DetectorInput& in) {
   if (statistic_ <= s_.threshold) {
     if (alarmed_) alarms_.back().cleared = true;
     alarmed_ = false;
+    ambiguous_since_ = -1.0;
     return false;
   }
   if (!alarmed_) {
@@ -101,7 +107,15 @@ bool WrenchDetector::observe(const DetectorInput& in) {
   const int stopped =
       kRotorCount - (isolations_.empty() ? kRotorCount : isolations_.back().stopped.working_count());
   if (stopped >= s_.max_stopped) return false;  // nothing more it may isolate
-  Isolation iso = isolate(in.t);
+  Ranking ranking;
+  rank(ranking);
+  const std::size_t c = ranking.chosen;
+  if (ranking.runner_up_misfit[c] - ranking.misfit[c] < s_.ambiguity_gap) {
+    if (ambiguous_since_ < 0.0) ambiguous_since_ = in.t;
+    if (in.t - ambiguous_since_ < s_.ambiguity_wait - 1e-9) return false;  // wait for them to separate
+  }
+  Isolation iso = isolate(in.t, ranking);
+  iso.ambiguous_for = ambiguous_since_ < 0.0 ? 0.0 : in.t - ambiguous_since_;
   for (int i = 0; i < kRotorCount; ++i) {  // its lag state too: the isolated rotor has been losing thrust
     const auto k = static_cast<std::size_t>(i);
     predicted_[i] = efficiency_[k] > 0.0 ? predicted_[i] * iso.efficiency[k] / efficiency_[k] : 0.0;
@@ -166,37 +180,50 @@ double WrenchDetector::fit(unsigned mask, std::array<double, kRotorCount>& delta
   return misfit.norm();
 }
 
-Isolation WrenchDetector::isolate(double t) const {
+void WrenchDetector::rank(Ranking& r) const {
   const model::RotorFailure before = isolations_.empty() ? model::RotorFailure{} : isolations_.back().stopped;
   const int room = s_.max_stopped - (kRotorCount - before.working_count());
-  // The best hypothesis of each size, over the rotors not stopped yet.
-  std::array<double, 4> best_misfit{};
-  std::array<std::array<double, kRotorCount>, 4> best_delta{};
-  best_misfit.fill(INFINITY);
+  r.misfit.fill(INFINITY);
+  r.runner_up_misfit.fill(INFINITY);
+  r.best.fill(0u);
+  r.runner_up.fill(0u);
   for (unsigned mask = 1; mask < (1u << kRotorCount); ++mask) {
-    const auto size = static_cast<int>(std::bitset<kRotorCount>(mask).count());
-    if (size > room || size > 3) continue;
+    const auto size = static_cast<std::size_t>(std::bitset<kRotorCount>(mask).count());
+    if (static_cast<int>(size) > room || size > 3) continue;
     bool usable = true;
     for (int i = 0; i < kRotorCount; ++i)
       if ((mask & (1u << i)) && (before.is_stopped(i + 1) || predicted_[i] <= 0.0)) usable = false;
     if (!usable) continue;
     std::array<double, kRotorCount> delta{};
     const double m = fit(mask, delta);
-    if (m < best_misfit[static_cast<std::size_t>(size)]) {
-      best_misfit[static_cast<std::size_t>(size)] = m;
-      best_delta[static_cast<std::size_t>(size)] = delta;
+    if (m < r.misfit[size]) {  // the best so far becomes the runner-up
+      r.runner_up_misfit[size] = r.misfit[size];
+      r.runner_up[size] = r.best[size];
+      r.misfit[size] = m;
+      r.best[size] = mask;
+      r.delta[size] = delta;
+    } else if (m < r.runner_up_misfit[size]) {
+      r.runner_up_misfit[size] = m;
+      r.runner_up[size] = mask;
     }
   }
-  std::size_t chosen = 0;
-  for (std::size_t size = 1; size <= 3 && chosen == 0; ++size) {
-    if (best_misfit[size] <= s_.misfit_floor) chosen = size;
+  r.chosen = 0;
+  for (std::size_t size = 1; size <= 3 && r.chosen == 0; ++size) {
+    if (r.misfit[size] <= s_.misfit_floor) r.chosen = size;
   }
-  if (chosen == 0) {
-    chosen = 1;
+  if (r.chosen == 0) {
+    r.chosen = 1;
     for (std::size_t size = 2; size <= 3; ++size) {
-      if (best_misfit[size] * s_.hypothesis_margin < best_misfit[chosen]) chosen = size;
+      if (r.misfit[size] * s_.hypothesis_margin < r.misfit[r.chosen]) r.chosen = size;
     }
   }
+}
+
+Isolation WrenchDetector::isolate(double t, const Ranking& r) const {
+  const model::RotorFailure before = isolations_.empty() ? model::RotorFailure{} : isolations_.back().stopped;
+  const std::size_t chosen = r.chosen;
+  const auto& best_delta = r.delta;
+  const auto& best_misfit = r.misfit;
   Isolation iso;
   iso.t = t;
   iso.statistic = statistic_;
@@ -213,6 +240,14 @@ Isolation WrenchDetector::isolate(double t) const {
   }
   std::sort(stopped.begin(), stopped.end());
   iso.stopped = model::RotorFailure::stopped(stopped);
+  if (r.runner_up[chosen] != 0u) {
+    std::vector<int> other = before.stopped_rotors();
+    for (int i = 0; i < kRotorCount; ++i)
+      if (r.runner_up[chosen] & (1u << i)) other.push_back(i + 1);
+    std::sort(other.begin(), other.end());
+    iso.runner_up = model::RotorFailure::stopped(other);
+    iso.runner_up_left = r.runner_up_misfit[chosen];
+  }
   return iso;
 }
 
@@ -239,6 +274,8 @@ Report WrenchDetector::figures() const {
           {"stop_below", "", s_.stop_below},
           {"misfit_floor", "", s_.misfit_floor},
           {"hypothesis_margin", "", s_.hypothesis_margin},
+          {"ambiguity_gap", "", s_.ambiguity_gap},
+          {"ambiguity_wait", "s", s_.ambiguity_wait},
           {"max_statistic", "", max_statistic_},
           {"max_statistic_t", "s", max_statistic_t_}};
 }

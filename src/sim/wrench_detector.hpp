@@ -23,7 +23,11 @@
 // One sample cannot separate every multi-rotor hypothesis: the effectiveness matrix is 4 x 6, so
 // any three rotors' columns can fit most residuals. The hypothesis margin favours the fewest
 // rotors; a simultaneous double or triple failure may be isolated as fewer rotors at first and
-// completed by the next isolation.
+// completed by the next isolation. At equal thrusts an opposite pair (1-4, 2-5, 3-6) gives no
+// torque and no thrust difference from another: {3, 5, 6} and {1, 4, 5} leave the same wrench.
+// Such a tie is broken only by the commands moving apart, so when the runner-up of the chosen size
+// is within ambiguity_gap the decision waits (up to ambiguity_wait) for it; a wrong isolation seals
+// itself, since the controller then never commands the rotors it believes stopped.
 #include <array>
 #include <cstdint>
 
@@ -42,7 +46,13 @@ struct WrenchDetectorSettings {
   double stop_below = 0.3;           // an isolated efficiency below this is a stop
   double misfit_floor = 2.0;  // a set that leaves at most this misfit (in g) is taken, fewest rotors first
   double hypothesis_margin = 3.0;  // >= 1: else, how much better a larger set must fit
-  int max_stopped = 3;             // stopped rotors in all, at most
+  /// Two sets of as many rotors whose misfits differ by less than this (in g) are ambiguous: the
+  /// decision waits, up to ambiguity_wait, for the commands to tell them apart (0: never waits).
+  /// From hover (results/detection) a set with an opposite pair has a gap below 0.6 at the first
+  /// chance to isolate and a triple separates beyond 1 within 26 ms; every other set's gap is above 2.4.
+  double ambiguity_gap = 1.0;
+  double ambiguity_wait = 0.05;  // [s]
+  int max_stopped = 3;           // stopped rotors in all, at most
 };
 
 /// Throws ParameterError naming the field (relative to /detector) when a setting is out of range.
@@ -68,7 +78,15 @@ class WrenchDetector final : public FailureDetector {
 
  private:
   void restart(const Vec3& w);
-  Isolation isolate(double t) const;
+  // The best and the next-best set of each size (1..3) over the rotors not stopped yet.
+  struct Ranking {
+    std::array<double, 4> misfit{}, runner_up_misfit{};
+    std::array<unsigned, 4> best{}, runner_up{};  // bit i: rotor i + 1
+    std::array<std::array<double, kRotorCount>, 4> delta{};
+    std::size_t chosen = 0;  // the size the rule of misfit_floor and hypothesis_margin takes
+  };
+  void rank(Ranking& out) const;
+  Isolation isolate(double t, const Ranking& r) const;
   // The least-squares losses of the rotors of `mask` for the present residual, each in [0, 1];
   // returns the misfit left (in units of g).
   double fit(unsigned mask, std::array<double, kRotorCount>& delta) const;
@@ -85,6 +103,7 @@ class WrenchDetector final : public FailureDetector {
   double r_thrust_ = 0.0, statistic_ = 0.0;
   bool alarmed_ = false;
   double alarm_t_ = 0.0;
+  double ambiguous_since_ = -1.0;  // < 0: not waiting on an ambiguity
   double max_statistic_ = 0.0, max_statistic_t_ = 0.0;
   std::vector<Isolation> isolations_;
   std::vector<Alarm> alarms_;

@@ -150,5 +150,8 @@ def test_a_python_loop_with_the_detector_reproduces_hexmpc_run():
     assert 5.0 < isolations[0]["t"] <= 5.05
     expected = reference.summary["detection"]["isolations"]
     assert isolations[0]["t"] == pytest.approx(expected[0]["t"], abs=1e-12)
+    for key in ("residual_left", "runner_up_left", "ambiguous_for"):
+        assert isolations[0][key] == pytest.approx(expected[0][key], abs=1e-12), key
+    assert isolations[0]["runner_up_stopped_rotors"] == expected[0]["runner_up_stopped_rotors"]
     tr = reference.trace
     np.testing.assert_allclose(np.array(states), np.column_stack([tr[c] for c in STATE]), rtol=0, atol=1e-12)

@@ -115,6 +115,41 @@ TEST(WrenchDetector, ASecondFailureIsAddedToTheFirst) {
   EXPECT_LE(f.isolations[1].t - 0.2, 0.030);
 }
 
+TEST(WrenchDetector, AnOppositePairAtEqualThrustsIsAmbiguousAndReportedAsSuch) {
+  // At equal thrusts rotors 1 and 4 (and 3 and 6) give no torque and the same thrust: {3, 5, 6}
+  // stopping leaves exactly the wrench of {1, 4, 5}. Open loop, nothing ever tells them apart: the
+  // isolation names one, with the other as a runner-up that fits as well; with an ambiguity gap it
+  // waits ambiguity_wait before it takes the better fit.
+  const std::vector<FailureEvent> events{{0.1, {3, 5, 6}, FailureKind::stop, 0.0, 0.0}};
+  WrenchDetectorSettings at_once;
+  at_once.ambiguity_gap = 0.0;  // never waits
+  const Flight f = fly(events, 0.3, at_once);
+  ASSERT_EQ(f.isolations.size(), 1u);
+  const Isolation& iso = f.isolations[0];
+  const std::vector<std::vector<int>> twins{{1, 4, 5}, {3, 5, 6}};
+  ASSERT_NE(std::find(twins.begin(), twins.end(), iso.stopped.stopped_rotors()), twins.end())
+      << iso.stopped.describe();
+  ASSERT_NE(std::find(twins.begin(), twins.end(), iso.runner_up.stopped_rotors()), twins.end())
+      << iso.runner_up.describe();
+  EXPECT_NE(iso.runner_up.stopped_rotors(), iso.stopped.stopped_rotors());
+  // Both fit to ~1e-4 of the statistic (whose threshold is 5): equal up to the integration.
+  EXPECT_LT(iso.residual_left, 1e-3);
+  EXPECT_NEAR(iso.runner_up_left, iso.residual_left, 1e-3);
+  EXPECT_EQ(iso.ambiguous_for, 0.0);
+  WrenchDetectorSettings s;
+  s.ambiguity_gap = 1.0;
+  s.ambiguity_wait = 0.04;
+  const Flight waited = fly(events, 0.3, s);
+  ASSERT_EQ(waited.isolations.size(), 1u);
+  EXPECT_NEAR(waited.isolations[0].ambiguous_for, 0.04, 1e-9);
+  EXPECT_NEAR(waited.isolations[0].t - iso.t, 0.04, 1e-9);
+  // A single stop has no such twin: its runner-up fits far worse, and it does not wait.
+  const Flight single = fly({{0.1, {2}, FailureKind::stop, 0.0, 0.0}}, 0.3, s);
+  ASSERT_EQ(single.isolations.size(), 1u);
+  EXPECT_GT(single.isolations[0].runner_up_left - single.isolations[0].residual_left, 1.0);
+  EXPECT_EQ(single.isolations[0].ambiguous_for, 0.0);
+}
+
 TEST(ReconfiguringController, TheIsolatedSetsControllerFliesFromTheIsolation) {
   std::vector<model::RotorFailure> built;
   const model::Airframe a;
@@ -201,6 +236,17 @@ TEST(WrenchDetector, SettingsOutOfRangeNameTheirField) {
   s = {};
   s.hypothesis_margin = 0.5;
   EXPECT_THROW(validate(s), ParameterError);
+  for (const auto& [field, value] : {std::pair<std::string, double>{"/ambiguity_gap", -1.0},
+                                     std::pair<std::string, double>{"/ambiguity_wait", NAN}}) {
+    s = {};
+    (field == "/ambiguity_gap" ? s.ambiguity_gap : s.ambiguity_wait) = value;
+    try {
+      validate(s);
+      FAIL() << field << " = " << value << " was accepted";
+    } catch (const ParameterError& e) {
+      EXPECT_EQ(e.field(), field);
+    }
+  }
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 // Each object computes with the GIL released and writes its members only once the GIL is back,
 // so reading its properties never races with a computation; a second thread calling into the
 // same object while it computes gets a RuntimeError, not a crash.
+#include <cmath>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -103,6 +104,12 @@ class Controller {
       e["stopped_rotors"] = iso.stopped.stopped_rotors();
       e["efficiency"] = std::vector<double>(iso.efficiency.begin(), iso.efficiency.end());
       e["statistic"] = iso.statistic;
+      e["residual_left"] = iso.residual_left;  // as the summary's detection/isolations
+      e["runner_up_stopped_rotors"] = iso.runner_up.working_count() == kRotorCount
+                                          ? py::none()
+                                          : py::cast(iso.runner_up.stopped_rotors());
+      e["runner_up_left"] = std::isnan(iso.runner_up_left) ? py::none() : py::cast(iso.runner_up_left);
+      e["ambiguous_for"] = iso.ambiguous_for;
       out.append(e);
     }
     return out;
@@ -325,7 +332,8 @@ command, raises NumericalError.)")
            "command, and an isolation reconfigures the controller, as in `hexmpc run`")
       .def_property_readonly(
           "isolations", &Controller::isolations,
-          "The detector's isolations so far: dicts {t, stopped_rotors, efficiency, statistic}; "
+          "The detector's isolations so far: dicts {t, stopped_rotors, efficiency, statistic, residual_left, "
+          "runner_up_stopped_rotors, runner_up_left, ambiguous_for} as the summary's detection/isolations; "
           "None without a /detector")
       .def_property_readonly("name", &Controller::name)
       .def_property_readonly(
