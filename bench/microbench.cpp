@@ -14,7 +14,7 @@
 //   BM_PredictionStage/<model>/case1                       the forward sweep's work per grid point
 //   BM_OptimalityStageAndCostate/<model>/case1             the backward sweep's work per grid point
 //   BM_PreconditionerFactor, BM_PreconditionerApply /case<c>   M^-1 of stage_block: form, apply
-//   BM_WrenchDetectorObserve/healthy, /alarmed              one sample of the failure detector (issue 27)
+//   BM_WrenchDetectorObserve/healthy, /alarmed, /ambiguous   one sample of the failure detector (issue 27)
 //
 // The problems are built as io::make_controller builds them from a scenario that gives only the
 // failure case: airframe of Table 4, weights and references of Tables 1-3 (paper_case_design),
@@ -422,16 +422,23 @@ void bm_preconditioner(benchmark::State& st, int c, bool apply) {
 }
 
 // Issue 27: one sample of the wrench detector (its residuals and statistic), healthy hover, and
-// one under an alarm that has not yet persisted (the same arithmetic; isolation is an event).
-void bm_detector(benchmark::State& st, bool alarmed) {
+// one under an alarm that has not yet persisted (the same arithmetic; isolation is an event); and
+// the worst sample, one that waits on an ambiguity: past the persistence it ranks every set of one
+// to three rotors (41 bounded least-squares fits), as it does at most ambiguity_wait / dt times.
+enum class DetectorSample { healthy, alarmed, ambiguous };
+void bm_detector(benchmark::State& st, DetectorSample kind) {
   const model::Airframe a;
   sim::WrenchDetectorSettings settings;
-  settings.persistence = 1e9;  // alarmed samples never isolate
+  settings.persistence = kind == DetectorSample::ambiguous ? 0.0 : 1e9;  // alarmed samples never isolate
+  if (kind == DetectorSample::ambiguous) {
+    settings.ambiguity_gap = 1e9;  // every ranking is ambiguous: it never ends the wait
+    settings.ambiguity_wait = 1e9;
+  }
   sim::WrenchDetector d(a, settings, 1e-3);
   sim::Controller::State x = sim::Controller::State::Zero();
   x[9] = 1;
   const Thrusts u = Thrusts::Constant(a.hover_thrust_six());
-  const Vec3 f(0.0, 0.0, alarmed ? 0.5 * a.gravity() : a.gravity());
+  const Vec3 f(0.0, 0.0, kind == DetectorSample::healthy ? a.gravity() : 0.5 * a.gravity());
   d.observe({0.0, &x, &f, &u});
   double t = 0.0;
   for (auto _ : st) {
@@ -440,13 +447,15 @@ void bm_detector(benchmark::State& st, bool alarmed) {
     benchmark::ClobberMemory();
   }
   st.counters["statistic"] = d.statistic();
+  st.counters["isolations"] = static_cast<double>(d.isolations().size());
 }
 
 void register_all() {
-  for (bool alarmed : {false, true}) {
-    benchmark::RegisterBenchmark(
-        alarmed ? "BM_WrenchDetectorObserve/alarmed" : "BM_WrenchDetectorObserve/healthy",
-        [alarmed](benchmark::State& st) { bm_detector(st, alarmed); })
+  for (const auto& [kind, name] :
+       {std::pair{DetectorSample::healthy, "healthy"}, std::pair{DetectorSample::alarmed, "alarmed"},
+        std::pair{DetectorSample::ambiguous, "ambiguous"}}) {
+    benchmark::RegisterBenchmark((std::string("BM_WrenchDetectorObserve/") + name).c_str(),
+                                 [kind = kind](benchmark::State& st) { bm_detector(st, kind); })
         ->Unit(benchmark::kNanosecond);
   }
   register_model<model::QuaternionModel>();

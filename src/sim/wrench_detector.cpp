@@ -107,11 +107,16 @@ bool WrenchDetector::observe(const DetectorInput& in) {
   const int stopped =
       kRotorCount - (isolations_.empty() ? kRotorCount : isolations_.back().stopped.working_count());
   if (stopped >= s_.max_stopped) return false;  // nothing more it may isolate
+  // While it waits on an ambiguity it ranks again every kAmbiguityRecheck (a ranking is 41 fits,
+  // about 8.6 us; every sample would be a fifth of an update), and at the end of the wait.
+  const bool waiting = ambiguous_since_ >= 0.0 && in.t - ambiguous_since_ < s_.ambiguity_wait - 1e-9;
+  if (waiting && in.t < next_rank_t_ - 1e-9) return false;
   Ranking ranking;
   rank(ranking);
   const std::size_t c = ranking.chosen;
   if (ranking.runner_up_misfit[c] - ranking.misfit[c] < s_.ambiguity_gap) {
     if (ambiguous_since_ < 0.0) ambiguous_since_ = in.t;
+    next_rank_t_ = in.t + kAmbiguityRecheck;
     if (in.t - ambiguous_since_ < s_.ambiguity_wait - 1e-9) return false;  // wait for them to separate
   }
   Isolation iso = isolate(in.t, ranking);

@@ -104,6 +104,8 @@ class WrenchDetector final : public FailureDetector {
   bool alarmed_ = false;
   double alarm_t_ = 0.0;
   double ambiguous_since_ = -1.0;  // < 0: not waiting on an ambiguity
+  double next_rank_t_ = 0.0;       // while waiting, the next sample that ranks the sets again
+  static constexpr double kAmbiguityRecheck = 0.005;  // [s]
   double max_statistic_ = 0.0, max_statistic_t_ = 0.0;
   std::vector<Isolation> isolations_;
   std::vector<Alarm> alarms_;
