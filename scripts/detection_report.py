@@ -66,6 +66,9 @@ def sets_table(r):
         c["runs"] += 1
         c["correct"] += flag(w, "detection_correct")
         c["correct_held"] += flag(w, "detection_correct") and w["status"] != "diverged"
+        c["last"] += flag(w, "detection_last_correct")
+        waited = float(w.get("detection_max_ambiguous_for") or 0.0)
+        c["waited"] += waited > 0.0
         c["held"] += w["status"] != "diverged"
         c["rec_w"] += flag(w, "recovered")
         c["rec_o"] += flag(o, "recovered")
@@ -74,13 +77,14 @@ def sets_table(r):
         if w["detection_delay"]:
             delays[(kind, n)].append(float(w["detection_delay"]))
     out = ["| failures | rotors | sets | isolated correctly (all / in runs that did not diverge) | "
+           "last isolation correct | waited on an ambiguity | "
            "first delay median / max [ms] | recovered: detector / known at once | diverged: detector / known |",
-           "|---|---|---|---|---|---|---|"]
+           "|---|---|---|---|---|---|---|---|---|"]
     for k in sorted(agg, key=lambda k: (k[0] != "at once", k[0], k[1])):
         c = agg[k]
-        out.append("| %s | %d | %d | %d / %d of %d | %s | %d / %d | %d / %d |" % (
-            k[0], k[1], c["runs"], c["correct"], c["correct_held"], c["held"], ms(delays[k]), c["rec_w"],
-            c["rec_o"], c["div_w"], c["div_o"]))
+        out.append("| %s | %d | %d | %d / %d of %d | %d | %d | %s | %d / %d | %d / %d |" % (
+            k[0], k[1], c["runs"], c["correct"], c["correct_held"], c["held"], c["last"], c["waited"],
+            ms(delays[k]), c["rec_w"], c["rec_o"], c["div_w"], c["div_o"]))
     return out
 
 
