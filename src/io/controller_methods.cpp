@@ -15,6 +15,11 @@ const ControllerMethod& controller_method(ControllerType type) {
   throw std::logic_error("controller_method: no entry for this controller type");
 }
 
+std::unique_ptr<sim::FailureDetector> build_detector(const DetectorPlan& d) {
+  if (d.oracle) return std::make_unique<sim::OracleDetector>(d.events);
+  return std::make_unique<sim::WrenchDetector>(model::Airframe(d.model), d.settings, d.dt);
+}
+
 std::unique_ptr<sim::Controller> build_controller(const ControllerPlan& plan) {
   const auto make = [](const ControllerSpec& spec) { return controller_method(spec.type).make(spec); };
   if (plan.detector) {
@@ -26,13 +31,8 @@ std::unique_ptr<sim::Controller> build_controller(const ControllerPlan& plan) {
         return make(spec_for(iso.stopped, iso.t));
       };
     }
-    std::unique_ptr<sim::FailureDetector> detector;
-    if (d.oracle)
-      detector = std::make_unique<sim::OracleDetector>(d.events);
-    else
-      detector = std::make_unique<sim::WrenchDetector>(model::Airframe(d.model), d.settings, d.dt);
     return std::make_unique<sim::ReconfiguringController>(make(plan.nominal ? *plan.nominal : plan.primary),
-                                                          std::move(detector), std::move(build));
+                                                          build_detector(d), std::move(build));
   }
   if (!plan.nominal) return make(plan.primary);
   // Sec. 5: the six-rotor controller flies first (NO: throughout; FTO: until the switch).

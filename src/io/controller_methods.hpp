@@ -99,6 +99,9 @@ struct DetectorPlan {
   std::function<ControllerSpec(const model::RotorFailure&, double t)> spec_for;  // t: the isolation's
 };
 
+/// The plan's detector: the oracle told the events, or the wrench detector in the controller's model.
+std::unique_ptr<sim::FailureDetector> build_detector(const DetectorPlan& plan);
+
 struct ControllerPlan {
   ControllerSpec primary;                 // the controller designed for the failure
   std::optional<ControllerSpec> nominal;  // flies first (NO: throughout)

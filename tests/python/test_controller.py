@@ -155,3 +155,38 @@ def test_a_python_loop_with_the_detector_reproduces_hexmpc_run():
     assert isolations[0]["runner_up_stopped_rotors"] == expected[0]["runner_up_stopped_rotors"]
     tr = reference.trace
     np.testing.assert_allclose(np.array(states), np.column_stack([tr[c] for c in STATE]), rtol=0, atol=1e-12)
+
+
+def test_a_standalone_detector_isolates_as_the_controllers_own():
+    """Issue 27: hexmpc.Detector, fed what the Controller's detector is fed (the reading, the
+    accelerometer, the command of the sample that ended), isolates rotor 6 as it does, at the same
+    time and with the same figures, and its trace columns are the controller's."""
+    scenario = config("detection/fto.json")
+    sets = {"/simulation/duration": 5.6}
+    plant = hexmpc.Plant(scenario, set=sets)
+    ctrl = hexmpc.Controller(scenario, set=sets)
+    det = hexmpc.Detector(scenario, set=sets)
+    assert det.name == "wrench" and det.dt == ctrl.dt
+    x, f = plant.measure(), plant.accelerometer
+    assert not det.observe(plant.t, x, f, np.zeros(6))
+    u = ctrl.reset(plant.t, x, specific_force=f)
+    isolated_at = []
+    while not plant.done:
+        plant.step(u)
+        x, f = plant.measure(), plant.accelerometer
+        if det.observe(plant.t, x, f, u):
+            isolated_at.append(plant.t)
+        u = ctrl.update(plant.t, x, specific_force=f)
+        assert det.values["det_statistic"] == ctrl.extras["det_statistic"]
+    assert det.isolations == ctrl.isolations
+    assert [i["stopped_rotors"] for i in det.isolations] == [[6]]
+    assert isolated_at == [det.isolations[0]["t"]]
+    assert det.figures["threshold"] == 5.0 and det.figures["max_statistic"] > 5.0
+    with pytest.raises(ValueError, match="not after"):
+        det.observe(plant.t, x, f, u)
+    with pytest.raises(ValueError, match="specific_force"):
+        det.observe(plant.t + 1.0, x, None, u)
+    det.reset()
+    assert det.isolations == [] and det.alarms == []
+    with pytest.raises(ValueError, match="/detector"):
+        hexmpc.Detector(config("paper/case1.json"))

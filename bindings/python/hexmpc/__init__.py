@@ -5,14 +5,15 @@
     r.status, r.summary["metrics"], r.trace["z"]     # numpy views of the trace, no copy
     hexmpc.trace_frame(r)                           # a pandas DataFrame (needs pandas)
 
-Functions: run, validate, equilibrium, sweep. Step-wise: Controller (your simulator flies it) and
-Plant (the CLI's CVODE plant). Errors: InputError (.file, .path, .message), NumericalError,
+Functions: run, validate, equilibrium, sweep. Step-wise: Controller (your simulator flies it),
+Plant (the CLI's CVODE plant) and Detector (the scenario's failure detector alone). Errors: InputError (.file, .path, .message), NumericalError,
 IntegratorError, OutputError, NoSolutionError, all subclasses of hexmpc.Error; each has the
 `exit_code` of the CLI for the same failure.
 """
 from ._hexmpc import (  # noqa: F401
     __version__,
     Controller,
+    Detector,
     Error,
     InputError,
     IntegratorError,
@@ -39,6 +40,6 @@ def trace_frame(result):
 RunResult.trace_frame = trace_frame
 
 __all__ = [
-    "Controller", "Error", "InputError", "IntegratorError", "NoSolutionError", "NumericalError", "OutputError",
+    "Controller", "Detector", "Error", "InputError", "IntegratorError", "NoSolutionError", "NumericalError", "OutputError",
     "Plant", "RunResult", "SweepResult", "equilibrium", "run", "sweep", "trace_frame", "validate",
 ]

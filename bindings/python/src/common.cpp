@@ -14,8 +14,10 @@ std::string fspath(const py::object& path) {
 nlohmann::json to_document(const py::handle& object, const std::string& file) {
   try {
     return pyjson::to_json(object);
-  } catch (const std::runtime_error& e) {  // pybind11_json: "to_json not implemented for this type of object: ..."
-    throw io::InputError(file, "", std::string("not JSON data (dict, list, str, int, float, bool, None): ") + e.what());
+  } catch (
+      const std::runtime_error& e) {  // pybind11_json: "to_json not implemented for this type of object: ..."
+    throw io::InputError(file, "",
+                         std::string("not JSON data (dict, list, str, int, float, bool, None): ") + e.what());
   }
 }
 
@@ -32,7 +34,8 @@ io::Scenario load_scenario(const py::object& scenario, const py::object& set) {
   } else if (!set.is_none()) {
     for (const auto& item : set) io::apply_override(doc, py::str(item).cast<std::string>(), file);
   }
-  return io::parse_scenario(doc, file, in_memory ? std::filesystem::current_path() : std::filesystem::path(file).parent_path());
+  return io::parse_scenario(
+      doc, file, in_memory ? std::filesystem::current_path() : std::filesystem::path(file).parent_path());
 }
 
 void warn(const std::string& message) { py::module_::import("warnings").attr("warn")(message); }

@@ -1,19 +1,20 @@
 #pragma once
 // What the binding's files share: the exception types, the scenario argument (a path or a dict),
 // and numpy views of C++ buffers.
-#include <atomic>
-#include <chrono>
-#include <future>
-#include <string>
-#include <vector>
-
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+
+#include <atomic>
+#include <chrono>
+#include <future>
 #include <pybind11_json/pybind11_json.hpp>
+#include <string>
+#include <vector>
 
 #include "io/scenario.hpp"
+#include "sim/failure_detector.hpp"
 
 namespace hexmpc::python {
 
@@ -77,5 +78,8 @@ auto interruptible(F f) {
 void bind_run(py::module_& m);         // run, validate, equilibrium (run.cpp)
 void bind_sweep(py::module_& m);       // sweep (sweep.cpp)
 void bind_controller(py::module_& m);  // Controller, Plant (controller.cpp)
+void bind_detector(py::module_& m);    // Detector (detector.cpp)
+/// An isolation as a dict, the summary's detection/isolations entry (detector.cpp).
+py::dict isolation_dict(const sim::Isolation& iso);
 
 }  // namespace hexmpc::python

@@ -98,20 +98,7 @@ class Controller {
     const sim::FailureDetector* d = controller_->detector();
     if (!d) return py::none();
     py::list out;
-    for (const auto& iso : d->isolations()) {
-      py::dict e;
-      e["t"] = iso.t;
-      e["stopped_rotors"] = iso.stopped.stopped_rotors();
-      e["efficiency"] = std::vector<double>(iso.efficiency.begin(), iso.efficiency.end());
-      e["statistic"] = iso.statistic;
-      e["residual_left"] = iso.residual_left;  // as the summary's detection/isolations
-      e["runner_up_stopped_rotors"] = iso.runner_up.working_count() == kRotorCount
-                                          ? py::none()
-                                          : py::cast(iso.runner_up.stopped_rotors());
-      e["runner_up_left"] = std::isnan(iso.runner_up_left) ? py::none() : py::cast(iso.runner_up_left);
-      e["ambiguous_for"] = iso.ambiguous_for;
-      out.append(e);
-    }
+    for (const auto& iso : d->isolations()) out.append(isolation_dict(iso));
     return out;
   }
   const sim::ControlOutput& last() const { return out_; }

@@ -1,8 +1,8 @@
 // The exception types of hexmpc, one per exit code of the CLI (app/exit_codes.hpp), and the
 // translation of the core's C++ exceptions into them.
-#include "common.hpp"
-
 #include "io/errors.hpp"
+
+#include "common.hpp"
 
 namespace hexmpc::python {
 
@@ -35,18 +35,24 @@ void raise_with_result(PyObject* type, const std::string& message, const py::obj
 
 void bind_errors(py::module_& m) {
   ErrorTypes& t = types();
-  t.base = new_type(m, "Error", PyExc_RuntimeError, 1, "Base of hexmpc's errors (exit code 1: an internal error).");
-  t.input = new_type(m, "InputError", t.base, 2,
-                     "Bad input (exit code 2): .file, .path (a JSON pointer or an option) and .message, as the CLI "
-                     "prints them. Nothing was written.");
-  t.numerical = new_type(m, "NumericalError", t.base, 3,
-                         "The controller diverged or the model turned singular (exit code 3); .result holds the run "
-                         "(hexmpc.run(check=True)) or is None (Controller.update).");
-  t.integrator = new_type(m, "IntegratorError", t.base, 4, "The plant integrator (CVODE) failed (exit code 4); .result as for NumericalError.");
+  t.base = new_type(m, "Error", PyExc_RuntimeError, 1,
+                    "Base of hexmpc's errors (exit code 1: an internal error).");
+  t.input =
+      new_type(m, "InputError", t.base, 2,
+               "Bad input (exit code 2): .file, .path (a JSON pointer or an option) and .message, as the CLI "
+               "prints them. Nothing was written.");
+  t.numerical =
+      new_type(m, "NumericalError", t.base, 3,
+               "The controller diverged or the model turned singular (exit code 3); .result holds the run "
+               "(hexmpc.run(check=True)) or is None (Controller.update).");
+  t.integrator =
+      new_type(m, "IntegratorError", t.base, 4,
+               "The plant integrator (CVODE) failed (exit code 4); .result as for NumericalError.");
   t.output = new_type(m, "OutputError", t.base, 5, "An output file could not be written (exit code 5).");
-  t.no_solution = new_type(m, "NoSolutionError", t.base, 6,
-                           "No solution exists (exit code 6), e.g. no dynamic equilibrium within the thrust bounds; "
-                           ".result holds the report.");
+  t.no_solution =
+      new_type(m, "NoSolutionError", t.base, 6,
+               "No solution exists (exit code 6), e.g. no dynamic equilibrium within the thrust bounds; "
+               ".result holds the report.");
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);

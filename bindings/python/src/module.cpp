@@ -8,4 +8,5 @@ PYBIND11_MODULE(_hexmpc, m) {
   hexmpc::python::bind_run(m);
   hexmpc::python::bind_sweep(m);
   hexmpc::python::bind_controller(m);
+  hexmpc::python::bind_detector(m);
 }

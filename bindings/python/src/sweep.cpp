@@ -44,14 +44,16 @@ py::dict read_table(const std::string& file) {
   for (std::size_t c = 0; c < t.header.size(); ++c) {
     py::array_t<double> numbers(rows);
     bool numeric = true;
-    for (py::ssize_t r = 0; r < rows && numeric; ++r) numeric = parse_number(t.rows[static_cast<std::size_t>(r)][c], numbers.mutable_at(r));
+    for (py::ssize_t r = 0; r < rows && numeric; ++r)
+      numeric = parse_number(t.rows[static_cast<std::size_t>(r)][c], numbers.mutable_at(r));
     if (numeric) {
       out[py::str(t.header[c])] = numbers;
       continue;
     }
     py::list cells;
     for (const auto& row : t.rows) cells.append(row[c]);
-    out[py::str(t.header[c])] = py::module_::import("numpy").attr("array")(cells, py::arg("dtype") = "object");
+    out[py::str(t.header[c])] =
+        py::module_::import("numpy").attr("array")(cells, py::arg("dtype") = "object");
   }
   return out;
 }
@@ -65,13 +67,16 @@ std::pair<int, int> shard_of(const py::object& shard) {
   return batch::parse_shard(std::to_string(kn.first) + "/" + std::to_string(kn.second));
 }
 
-std::shared_ptr<SweepResult> sweep(const py::object& spec_arg, const py::object& out, std::optional<unsigned> jobs,
-                                   const py::object& shard, std::optional<std::vector<std::string>> ids,
-                                   const std::string& traces, bool allow_large) {
+std::shared_ptr<SweepResult> sweep(const py::object& spec_arg, const py::object& out,
+                                   std::optional<unsigned> jobs, const py::object& shard,
+                                   std::optional<std::vector<std::string>> ids, const std::string& traces,
+                                   bool allow_large) {
   batch::SweepSpec spec = py::isinstance<py::dict>(spec_arg)
-                              ? batch::parse_sweep_spec(to_document(spec_arg, "<dict>"), "<dict>", std::filesystem::current_path())
+                              ? batch::parse_sweep_spec(to_document(spec_arg, "<dict>"), "<dict>",
+                                                        std::filesystem::current_path())
                               : batch::load_sweep_spec(std::filesystem::path(fspath(spec_arg)));
-  if (const std::string refused = io::check_sweep(batch::count_runs(spec), 0, 0, {}, allow_large); !refused.empty()) {
+  if (const std::string refused = io::check_sweep(batch::count_runs(spec), 0, 0, {}, allow_large);
+      !refused.empty()) {
     throw io::InputError(spec.file, "", "refused: " + refused);
   }
   batch::SweepOptions o;
@@ -83,8 +88,8 @@ std::shared_ptr<SweepResult> sweep(const py::object& spec_arg, const py::object&
   if (!mode) throw io::InputError("", "traces", "expected none, all or failed, got '" + traces + "'");
   o.traces = *mode;
   const batch::Expansion e = batch::expand(spec);
-  if (const std::string refused = batch::check_sweep_limits(batch::select_runs(e, o.shard_k, o.shard_n, o.only_ids),
-                                                            o.traces, o.jobs, allow_large);
+  if (const std::string refused = batch::check_sweep_limits(
+          batch::select_runs(e, o.shard_k, o.shard_n, o.only_ids), o.traces, o.jobs, allow_large);
       !refused.empty()) {
     throw io::InputError(spec.file, "", "refused: " + refused);
   }
@@ -107,30 +112,44 @@ std::shared_ptr<SweepResult> sweep(const py::object& spec_arg, const py::object&
 }  // namespace
 
 void bind_sweep(py::module_& m) {
-  py::class_<SweepResult, std::shared_ptr<SweepResult>>(m, "SweepResult", "What `hexmpc sweep` did, and its results.csv")
+  py::class_<SweepResult, std::shared_ptr<SweepResult>>(m, "SweepResult",
+                                                        "What `hexmpc sweep` did, and its results.csv")
       .def_readonly("name", &SweepResult::name)
       .def_readonly("results_file", &SweepResult::results_file, "DIR/results.csv")
       .def_readonly("jobs", &SweepResult::jobs)
-      .def_property_readonly("total", [](const SweepResult& r) { return r.report.total; }, "Runs in the sweep")
-      .def_property_readonly("selected", [](const SweepResult& r) { return r.report.selected; }, "Runs in this shard (and ids)")
-      .def_property_readonly("skipped", [](const SweepResult& r) { return r.report.skipped; }, "Already in results.csv (resumed)")
-      .def_property_readonly("ran", [](const SweepResult& r) { return r.report.ran; }, "Runs run by this call")
-      .def_property_readonly("failed", [](const SweepResult& r) { return r.report.failed; }, "Of those: not completed or recovered")
-      .def_property_readonly("errors", [](const SweepResult& r) { return r.report.errors; }, "Of those: the run threw")
+      .def_property_readonly(
+          "total", [](const SweepResult& r) { return r.report.total; }, "Runs in the sweep")
+      .def_property_readonly(
+          "selected", [](const SweepResult& r) { return r.report.selected; }, "Runs in this shard (and ids)")
+      .def_property_readonly(
+          "skipped", [](const SweepResult& r) { return r.report.skipped; },
+          "Already in results.csv (resumed)")
+      .def_property_readonly(
+          "ran", [](const SweepResult& r) { return r.report.ran; }, "Runs run by this call")
+      .def_property_readonly(
+          "failed", [](const SweepResult& r) { return r.report.failed; },
+          "Of those: not completed or recovered")
+      .def_property_readonly(
+          "errors", [](const SweepResult& r) { return r.report.errors; }, "Of those: the run threw")
       .def_property_readonly("wall_s", [](const SweepResult& r) { return r.report.wall_s; })
-      .def_property_readonly("table", [](const SweepResult& r) { return read_table(r.results_file); },
-                             "results.csv (every row, also those of earlier calls) as {column: numpy array}: float64 "
-                             "where every cell is a number, else str objects")
-      .def("frame", [](const SweepResult& r) {
-        return py::module_::import("pandas").attr("DataFrame")(read_table(r.results_file));
-      }, "results.csv as a pandas DataFrame (needs pandas)")
+      .def_property_readonly(
+          "table", [](const SweepResult& r) { return read_table(r.results_file); },
+          "results.csv (every row, also those of earlier calls) as {column: numpy array}: float64 "
+          "where every cell is a number, else str objects")
+      .def(
+          "frame",
+          [](const SweepResult& r) {
+            return py::module_::import("pandas").attr("DataFrame")(read_table(r.results_file));
+          },
+          "results.csv as a pandas DataFrame (needs pandas)")
       .def("__repr__", [](const SweepResult& r) {
         return "<hexmpc.SweepResult " + r.name + ": ran " + std::to_string(r.report.ran) + ", skipped " +
                std::to_string(r.report.skipped) + ", failed " + std::to_string(r.report.failed) + ">";
       });
 
-  m.def("sweep", &sweep, py::arg("spec"), py::arg("out"), py::arg("jobs") = py::none(), py::arg("shard") = py::none(),
-        py::arg("ids") = py::none(), py::arg("traces") = "none", py::arg("allow_large") = false,
+  m.def("sweep", &sweep, py::arg("spec"), py::arg("out"), py::arg("jobs") = py::none(),
+        py::arg("shard") = py::none(), py::arg("ids") = py::none(), py::arg("traces") = "none",
+        py::arg("allow_large") = false,
         R"(Runs a sweep as `hexmpc sweep SPEC --out OUT` does (resumable: runs already in OUT/results.csv
 are skipped) and returns a SweepResult; its .table (or .frame() with pandas) is results.csv.
 
