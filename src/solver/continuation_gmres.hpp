@@ -308,7 +308,9 @@ class ContinuationGmres {
   /// correct() once parameters_ hold p(t + i dtau) and F_ = F(U_, x, t).
   CorrectionResult correct_from_residual(double t, const State& x, int max_steps, double tolerance) {
     auto solve = [this](MatrixFreeGmres& gmres, const auto& product, const Eigen::VectorXd& rhs,
-                        Eigen::VectorXd& solution) { return solve_linear(gmres, product, rhs, solution); };
+                        Eigen::VectorXd& solution) {
+      return this->solve_linear(gmres, product, rhs, solution);
+    };
     return corrections_->run(problem_, nlp_, dtau_at(t), x, parameters_, settings_.fd_step, max_steps,
                              tolerance, U_, F_, U_trial_, F_shifted_, solve);
   }
