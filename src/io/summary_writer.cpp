@@ -105,7 +105,8 @@ json detection_json(const sim::FailureDetector& d, const FailureSection& failure
                                           ? json(nullptr)
                                           : json(iso.runner_up.stopped_rotors())},
          {"runner_up_left", std::isnan(iso.runner_up_left) ? json(nullptr) : json(iso.runner_up_left)},
-         {"ambiguous_for", iso.ambiguous_for}});
+         {"ambiguous_for", iso.ambiguous_for},
+         {"revises", iso.revises}});
   }
   j["isolations"] = isolations;
   j["efficiency_tolerance"] = efficiency_tolerance;

@@ -37,6 +37,7 @@ struct Isolation {
   model::RotorFailure runner_up;
   double runner_up_left = std::numeric_limits<double>::quiet_NaN();
   double ambiguous_for = 0.0;  // [s] how long the decision waited for the two to separate
+  bool revises = false;        // it replaces the previous isolation's guess (not adds to it)
 };
 
 /// An alarm: the statistic crossed the threshold (`cleared`: it fell back before the persistence

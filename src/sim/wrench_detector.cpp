@@ -104,23 +104,63 @@ bool WrenchDetector::observe(const DetectorInput& in) {
     alarms_.push_back({in.t, statistic_, false});
   }
   if (in.t - alarm_t_ < s_.persistence - 1e-9) return false;
-  const int stopped =
-      kRotorCount - (isolations_.empty() ? kRotorCount : isolations_.back().stopped.working_count());
-  if (stopped >= s_.max_stopped) return false;  // nothing more it may isolate
+  const model::RotorFailure before = isolations_.empty() ? model::RotorFailure{} : isolations_.back().stopped;
+  const int room = s_.max_stopped - (kRotorCount - before.working_count());
+  if (room <= 0 && guessed_ == 0u) return false;  // nothing more it may isolate
   // While it waits on an ambiguity it ranks again every kAmbiguityRecheck (a ranking is 41 fits,
   // about 8.6 us; every sample would be a fifth of an update), and at the end of the wait.
   const bool waiting = ambiguous_since_ >= 0.0 && in.t - ambiguous_since_ < s_.ambiguity_wait - 1e-9;
   if (waiting && in.t < next_rank_t_ - 1e-9) return false;
   Ranking ranking;
-  rank(ranking);
+  rank(before, room, ranking);
+  if (guessed_ != 0u) {  // the twins of the last guess, in its place
+    const auto k = static_cast<std::size_t>(std::bitset<kRotorCount>(guessed_).count());
+    Ranking twin;
+    rank(before_guess_, static_cast<int>(k), twin);
+    // A twin stops each of its rotors (a loss of at most stop_below each) and fits the residual
+    // hypothesis_margin times better than any addition to the guess, or the guess stands: a later
+    // failure of one more rotor is an addition, which a twin containing it fits no better.
+    bool whole = twin.best[k] != 0u;
+    for (int i = 0; i < kRotorCount; ++i) {
+      if ((twin.best[k] & (1u << i)) && 1.0 - twin.delta[k][static_cast<std::size_t>(i)] >= s_.stop_below)
+        whole = false;
+    }
+    const double best_addition = room > 0 ? ranking.misfit[ranking.chosen] : INFINITY;
+    if (whole && twin.best[k] != guessed_ && twin.misfit[k] <= s_.misfit_floor &&
+        twin.misfit[k] * s_.hypothesis_margin < best_addition) {
+      twin.chosen = k;
+      std::array<double, kRotorCount> base = efficiency_;
+      for (int i = 0; i < kRotorCount; ++i)
+        if (guessed_ & (1u << i)) base[static_cast<std::size_t>(i)] = 1.0;
+      Isolation iso = isolate(in.t, twin, before_guess_, base);
+      iso.revises = true;
+      guessed_ = 0u;  // one revision: a revised set is no guess
+      accept(iso, w);
+      return true;
+    }
+  }
+  if (room <= 0) return false;
   const std::size_t c = ranking.chosen;
   if (ranking.runner_up_misfit[c] - ranking.misfit[c] < s_.ambiguity_gap) {
     if (ambiguous_since_ < 0.0) ambiguous_since_ = in.t;
     next_rank_t_ = in.t + kAmbiguityRecheck;
     if (in.t - ambiguous_since_ < s_.ambiguity_wait - 1e-9) return false;  // wait for them to separate
   }
-  Isolation iso = isolate(in.t, ranking);
+  Isolation iso = isolate(in.t, ranking, before, efficiency_);
   iso.ambiguous_for = ambiguous_since_ < 0.0 ? 0.0 : in.t - ambiguous_since_;
+  // A guess: it waited out the wait with the runner-up still within the gap.
+  const bool guess = ranking.runner_up_misfit[c] - ranking.misfit[c] < s_.ambiguity_gap;
+  guessed_ = 0u;
+  if (guess) {
+    for (int i = 0; i < kRotorCount; ++i)
+      if (iso.stopped.is_stopped(i + 1) && !before.is_stopped(i + 1)) guessed_ |= 1u << i;
+    before_guess_ = before;
+  }
+  accept(iso, w);
+  return true;
+}
+
+void WrenchDetector::accept(const Isolation& iso, const Vec3& w) {
   for (int i = 0; i < kRotorCount; ++i) {  // its lag state too: the isolated rotor has been losing thrust
     const auto k = static_cast<std::size_t>(i);
     predicted_[i] = efficiency_[k] > 0.0 ? predicted_[i] * iso.efficiency[k] / efficiency_[k] : 0.0;
@@ -129,7 +169,6 @@ bool WrenchDetector::observe(const DetectorInput& in) {
     efficiency_[static_cast<std::size_t>(i)] = iso.efficiency[static_cast<std::size_t>(i)];
   isolations_.push_back(iso);
   restart(w);
-  return true;
 }
 
 double WrenchDetector::fit(unsigned mask, std::array<double, kRotorCount>& delta) const {
@@ -185,9 +224,7 @@ double WrenchDetector::fit(unsigned mask, std::array<double, kRotorCount>& delta
   return misfit.norm();
 }
 
-void WrenchDetector::rank(Ranking& r) const {
-  const model::RotorFailure before = isolations_.empty() ? model::RotorFailure{} : isolations_.back().stopped;
-  const int room = s_.max_stopped - (kRotorCount - before.working_count());
+void WrenchDetector::rank(const model::RotorFailure& before, int room, Ranking& r) const {
   r.misfit.fill(INFINITY);
   r.runner_up_misfit.fill(INFINITY);
   r.best.fill(0u);
@@ -224,8 +261,8 @@ void WrenchDetector::rank(Ranking& r) const {
   }
 }
 
-Isolation WrenchDetector::isolate(double t, const Ranking& r) const {
-  const model::RotorFailure before = isolations_.empty() ? model::RotorFailure{} : isolations_.back().stopped;
+Isolation WrenchDetector::isolate(double t, const Ranking& r, const model::RotorFailure& before,
+                                  const std::array<double, kRotorCount>& base) const {
   const std::size_t chosen = r.chosen;
   const auto& best_delta = r.delta;
   const auto& best_misfit = r.misfit;
@@ -236,7 +273,7 @@ Isolation WrenchDetector::isolate(double t, const Ranking& r) const {
   std::vector<int> stopped = before.stopped_rotors();
   for (int i = 0; i < kRotorCount; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    double e = efficiency_[k] * (1.0 - best_delta[chosen][k]);
+    double e = base[k] * (1.0 - best_delta[chosen][k]);
     if (before.is_stopped(i + 1) || e < s_.stop_below) {
       e = 0.0;
       if (!before.is_stopped(i + 1)) stopped.push_back(i + 1);

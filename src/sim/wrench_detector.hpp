@@ -26,8 +26,11 @@
 // completed by the next isolation. At equal thrusts an opposite pair (1-4, 2-5, 3-6) gives no
 // torque and no thrust difference from another: {3, 5, 6} and {1, 4, 5} leave the same wrench.
 // Such a tie is broken only by the commands moving apart, so when the runner-up of the chosen size
-// is within ambiguity_gap the decision waits (up to ambiguity_wait) for it; a wrong isolation seals
-// itself, since the controller then never commands the rotors it believes stopped.
+// is within ambiguity_gap the decision waits (up to ambiguity_wait) for it. A guess (an isolation
+// that waited out the wait) can be revised: the controller it starts never commands the rotors it
+// believes stopped, so a wrong guess shows as the true rotors' commanded thrust missing; when a set
+// of as many rotors as the guess added fits that within misfit_floor, better than any addition, it
+// replaces the guess (Isolation::revises).
 #include <array>
 #include <cstdint>
 
@@ -78,6 +81,8 @@ class WrenchDetector final : public FailureDetector {
 
  private:
   void restart(const Vec3& w);
+  // Takes the isolation: the prediction's efficiencies (and its lag state) follow it, the observer restarts.
+  void accept(const Isolation& iso, const Vec3& w);
   // The best and the next-best set of each size (1..3) over the rotors not stopped yet.
   struct Ranking {
     std::array<double, 4> misfit{}, runner_up_misfit{};
@@ -85,8 +90,12 @@ class WrenchDetector final : public FailureDetector {
     std::array<std::array<double, kRotorCount>, 4> delta{};
     std::size_t chosen = 0;  // the size the rule of misfit_floor and hypothesis_margin takes
   };
-  void rank(Ranking& out) const;
-  Isolation isolate(double t, const Ranking& r) const;
+  // Over the rotors neither in `before` nor predicted at 0, at most `room` more.
+  void rank(const model::RotorFailure& before, int room, Ranking& out) const;
+  // The isolation of the ranking's choice on top of `before`; `base` is each rotor's efficiency
+  // before it (a revision's withdrawn guess counts as working again).
+  Isolation isolate(double t, const Ranking& r, const model::RotorFailure& before,
+                    const std::array<double, kRotorCount>& base) const;
   // The least-squares losses of the rotors of `mask` for the present residual, each in [0, 1];
   // returns the misfit left (in units of g).
   double fit(unsigned mask, std::array<double, kRotorCount>& delta) const;
@@ -105,6 +114,10 @@ class WrenchDetector final : public FailureDetector {
   double alarm_t_ = 0.0;
   double ambiguous_since_ = -1.0;  // < 0: not waiting on an ambiguity
   double next_rank_t_ = 0.0;       // while waiting, the next sample that ranks the sets again
+  // The last isolation, when it was a guess (it waited out ambiguity_wait): the rotors it added and
+  // the stopped set before it. A later residual that those rotors' twins explain revises it.
+  unsigned guessed_ = 0u;
+  model::RotorFailure before_guess_;
   static constexpr double kAmbiguityRecheck = 0.005;  // [s]
   double max_statistic_ = 0.0, max_statistic_t_ = 0.0;
   std::vector<Isolation> isolations_;

@@ -150,6 +150,69 @@ TEST(WrenchDetector, AnOppositePairAtEqualThrustsIsAmbiguousAndReportedAsSuch) {
   EXPECT_EQ(single.isolations[0].ambiguous_for, 0.0);
 }
 
+TEST(WrenchDetector, AWrongGuessAmongOppositePairsIsRevisedByWhatTheNextControllerShows) {
+  // {2, 5} stops at equal thrusts: {1, 4}, {2, 5} and {3, 6} fit alike through the wait, and the
+  // guess is {1, 4}. The controller built for it commands the other four rotors (here: open loop,
+  // mg/4 each), so 2 and 5 now miss their commanded thrust, which the twin {2, 5} explains and no
+  // third rotor added to {1, 4} does: the guess is revised to {2, 5}. Had the guess been right, the
+  // same flight shows no residual and nothing follows.
+  const model::Airframe a;
+  const auto fly_four = [&](int truth_first) {
+    const int truth_second = truth_first + 3;
+    return fly({{0.1, {truth_first, truth_second}, FailureKind::stop, 0.0, 0.0}}, 0.4, {},
+               [&](const Isolation& iso) {
+                 Thrusts u = Thrusts::Zero();
+                 const double share = a.mass() * a.gravity() / iso.stopped.working_count();
+                 for (int r = 1; r <= 6; ++r)
+                   if (iso.stopped.is_working(r)) u[r - 1] = share;
+                 return std::make_unique<Hover>(u, static_cast<double>(iso.revises));
+               });
+  };
+  int revised = 0;
+  for (int first = 1; first <= 3; ++first) {
+    const Flight f = fly_four(first);
+    const std::vector<int> truth{first, first + 3};
+    ASSERT_GE(f.isolations.size(), 1u) << first;
+    const Isolation& guess = f.isolations[0];
+    EXPECT_EQ(guess.stopped.working_count(), 4) << first;
+    EXPECT_NEAR(guess.ambiguous_for, 0.05, 1e-9) << first;  // waited it out: a guess
+    EXPECT_FALSE(guess.revises);
+    if (guess.stopped.stopped_rotors() == truth) {
+      EXPECT_EQ(f.isolations.size(), 1u) << first;  // right: no residual follows
+      continue;
+    }
+    ++revised;
+    ASSERT_EQ(f.isolations.size(), 2u) << first;
+    const Isolation& fix = f.isolations[1];
+    EXPECT_EQ(fix.stopped.stopped_rotors(), truth) << first;
+    EXPECT_TRUE(fix.revises) << first;
+    for (int r = 1; r <= 6; ++r) {
+      const bool stopped = r == first || r == first + 3;
+      EXPECT_EQ(fix.efficiency[static_cast<std::size_t>(r - 1)], stopped ? 0.0 : 1.0) << first << " " << r;
+    }
+    EXPECT_LE(fix.t - guess.t, 0.03) << first;
+    EXPECT_EQ(f.reconfigurations, 2u) << first;
+  }
+  EXPECT_GE(revised, 1);  // the three pairs tie exactly: at most one guess can be right
+  // And a later single failure after a guess is added to it, not taken for a twin.
+  const Flight later =
+      fly({{0.1, {1, 4}, FailureKind::stop, 0.0, 0.0}, {0.25, {2}, FailureKind::stop, 0.0, 0.0}}, 0.4, {},
+          [&](const Isolation& iso) {
+            Thrusts u = Thrusts::Zero();
+            const double share = a.mass() * a.gravity() / iso.stopped.working_count();
+            for (int r = 1; r <= 6; ++r)
+              if (iso.stopped.is_working(r)) u[r - 1] = share;
+            return std::make_unique<Hover>(u, 0.0);
+          });
+  ASSERT_GE(later.isolations.size(), 2u);  // (after a revision, when the guess was not {1, 4})
+  const Isolation& added = later.isolations.back();
+  EXPECT_EQ(added.stopped.stopped_rotors(), std::vector<int>({1, 2, 4}));
+  EXPECT_FALSE(added.revises);
+  EXPECT_GT(added.t, 0.25);
+  EXPECT_LE(added.t - 0.25, 0.03);
+  EXPECT_EQ(later.isolations[later.isolations.size() - 2].stopped.stopped_rotors(), std::vector<int>({1, 4}));
+}
+
 TEST(ReconfiguringController, TheIsolatedSetsControllerFliesFromTheIsolation) {
   std::vector<model::RotorFailure> built;
   const model::Airframe a;

@@ -27,6 +27,7 @@ py::dict isolation_dict(const sim::Isolation& iso) {
       iso.runner_up.working_count() == kRotorCount ? py::none() : py::cast(iso.runner_up.stopped_rotors());
   e["runner_up_left"] = std::isnan(iso.runner_up_left) ? py::none() : py::cast(iso.runner_up_left);
   e["ambiguous_for"] = iso.ambiguous_for;
+  e["revises"] = iso.revises;
   return e;
 }
 
