@@ -109,10 +109,12 @@ bool WrenchDetector::observe(const DetectorInput& in) {
   if (room <= 0 && guessed_ == 0u) return false;  // nothing more it may isolate
   // While it waits on an ambiguity it ranks again every kAmbiguityRecheck (a ranking is 41 fits,
   // about 8.6 us; every sample would be a fifth of an update), and at the end of the wait.
+  // With no room left, only a revision of the guess is possible: that check too runs every
+  // kAmbiguityRecheck while the alarm lasts, not at every sample.
   const bool waiting = ambiguous_since_ >= 0.0 && in.t - ambiguous_since_ < s_.ambiguity_wait - 1e-9;
-  if (waiting && in.t < next_rank_t_ - 1e-9) return false;
+  if ((waiting || room <= 0) && in.t < next_rank_t_ - 1e-9) return false;
   Ranking ranking;
-  rank(before, room, ranking);
+  if (room > 0) rank(before, room, ranking);
   if (guessed_ != 0u) {  // the twins of the last guess, in its place
     const auto k = static_cast<std::size_t>(std::bitset<kRotorCount>(guessed_).count());
     Ranking twin;
@@ -139,7 +141,10 @@ bool WrenchDetector::observe(const DetectorInput& in) {
       return true;
     }
   }
-  if (room <= 0) return false;
+  if (room <= 0) {
+    next_rank_t_ = in.t + kAmbiguityRecheck;
+    return false;
+  }
   const std::size_t c = ranking.chosen;
   if (ranking.runner_up_misfit[c] - ranking.misfit[c] < s_.ambiguity_gap) {
     if (ambiguous_since_ < 0.0) ambiguous_since_ = in.t;
