@@ -46,10 +46,25 @@ std::string cell(const json& v) {
 // /cost/state_weights of /cost/state_weights/10 when the file gives no state_weights) is first
 // copied from the resolved scenario, so single weights are addressable whatever the base spells out.
 // It is the longest part of the pointer that the document lacks and the resolved scenario holds,
-// when that is an array: so an index beyond its end is refused as one.
+// when that is an array: so an index beyond its end is refused as one. Only a pointer with an
+// index (digits or "-") below what the document lacks can reach one; for any other the document,
+// which may be invalid until every value of the run is set (a detector set before its sensor), is
+// not parsed here.
 void fill_default_array(json& doc, const std::string& pointer, const ScenarioSource& src) {
   std::string part = pointer.substr(0, pointer.rfind('/'));  // check_pointer: it begins with '/'
   if (part.empty() || io::value_at(doc, part, src.file)) return;
+  std::string lacking = part;  // the shortest part the document lacks
+  while (lacking.rfind('/') > 0 && !io::value_at(doc, lacking.substr(0, lacking.rfind('/')), src.file))
+    lacking = lacking.substr(0, lacking.rfind('/'));
+  bool indexed = false;
+  for (std::size_t at = lacking.size(); at < pointer.size();) {
+    const std::size_t next = std::min(pointer.find('/', at + 1), pointer.size());
+    const std::string token = pointer.substr(at + 1, next - at - 1);
+    if (token == "-" || (!token.empty() && token.find_first_not_of("0123456789") == std::string::npos))
+      indexed = true;
+    at = next;
+  }
+  if (!indexed) return;
   const json resolved = io::parse_scenario(doc, src.file, src.base_dir).resolved;
   for (; !part.empty() && !io::value_at(doc, part, src.file); part = part.substr(0, part.rfind('/'))) {
     if (const json* r = io::value_at(resolved, part, src.file)) {

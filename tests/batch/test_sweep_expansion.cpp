@@ -118,6 +118,21 @@ TEST(BatchExpansion, ElementPointersReachDefaultArraysAndQuaternions) {
   EXPECT_EQ(e.parameter_columns.back(), "q/3");
 }
 
+TEST(BatchExpansion, ValuesThatAreValidOnlyTogetherCanBeSetInAnyOrder) {
+  // "set" is applied key by key (in sorted order): /detector/type = "esc" before the /sensors/esc
+  // it needs, and /output/trace between them, whose parent /output the base lacks (a run document
+  // is parsed there only for a pointer that indexes into an array).
+  const std::string text = R"({
+    "base": {"failures": [{"time": 0.5, "rotors": [6]}], "sensors": {"accelerometer": {}},
+             "detector": {"type": "wrench"}, "simulation": {"duration": 1}},
+    "set": {"/detector/type": "esc", "/output/trace": false, "/sensors/esc": {"rate": 1000}}
+  })";
+  const auto e = expand_text(text);
+  ASSERT_EQ(e.runs.size(), 1u);
+  EXPECT_TRUE(e.runs[0].scenario.simulation.sensors.has_esc);
+  EXPECT_FALSE(e.runs[0].scenario.output.trace);
+}
+
 TEST(BatchExpansion, ShardsArePartition) {
   std::set<std::size_t> all;
   for (int k = 1; k <= 3; ++k)
