@@ -15,6 +15,7 @@
 //   BM_OptimalityStageAndCostate/<model>/case1             the backward sweep's work per grid point
 //   BM_PreconditionerFactor, BM_PreconditionerApply /case<c>   M^-1 of stage_block: form, apply
 //   BM_WrenchDetectorObserve/healthy, /alarmed, /ambiguous   one sample of the failure detector (issue 27)
+//   BM_EscDetectorObserve/healthy, /alarmed   one sample of the ESC detector (issue 27)
 //
 // The problems are built as io::make_controller builds them from a scenario that gives only the
 // failure case: airframe of Table 4, weights and references of Tables 1-3 (paper_case_design),
@@ -53,6 +54,7 @@
 #include "ocp/cost_weights.hpp"
 #include "ocp/problem.hpp"
 #include "ocp/thrust_bounds.hpp"
+#include "sim/esc_detector.hpp"
 #include "sim/wrench_detector.hpp"
 #include "solver/cgmres_solver.hpp"
 #include "solver/gmres.hpp"
@@ -450,7 +452,36 @@ void bm_detector(benchmark::State& st, DetectorSample kind) {
   st.counters["isolations"] = static_cast<double>(d.isolations().size());
 }
 
+// One sample of the ESC detector in hover: healthy (each speed as predicted) or alarmed (rotor 6
+// reads 0 rad/s; the persistence never runs out, so it never isolates).
+void bm_esc_detector(benchmark::State& st, bool alarmed) {
+  const model::Airframe a;
+  sim::EscDetectorSettings settings;
+  settings.persistence = 1e9;
+  sim::EscDetector d(a, settings, 1e-3);
+  sim::Controller::State x = sim::Controller::State::Zero();
+  x[9] = 1;
+  const Thrusts u = Thrusts::Constant(a.hover_thrust_six());
+  Thrusts speeds = (u / settings.thrust_coefficient).cwiseSqrt();
+  if (alarmed) speeds[5] = 0.0;
+  const Vec3 f(0.0, 0.0, a.gravity());
+  d.observe({0.0, &x, &f, &u, &speeds});
+  double t = 0.0;
+  for (auto _ : st) {
+    t += 1e-3;
+    benchmark::DoNotOptimize(d.observe({t, &x, &f, &u, &speeds}));
+    benchmark::ClobberMemory();
+  }
+  st.counters["statistic"] = d.statistic();
+  st.counters["isolations"] = static_cast<double>(d.isolations().size());
+}
+
 void register_all() {
+  for (const bool alarmed : {false, true}) {
+    benchmark::RegisterBenchmark(alarmed ? "BM_EscDetectorObserve/alarmed" : "BM_EscDetectorObserve/healthy",
+                                 [alarmed](benchmark::State& st) { bm_esc_detector(st, alarmed); })
+        ->Unit(benchmark::kNanosecond);
+  }
   for (const auto& [kind, name] :
        {std::pair{DetectorSample::healthy, "healthy"}, std::pair{DetectorSample::alarmed, "alarmed"},
         std::pair{DetectorSample::ambiguous, "ambiguous"}}) {

@@ -161,9 +161,15 @@ ControllerPlan plan_controllers(const Scenario& s, const ResolvedYawRate& yaw) {
   ControllerPlan plan;
   const double alpha = s.controller.cgmres.solver.alpha;
   if (s.detector.enabled) {
-    plan.detector = DetectorPlan{s.airframe,       s.detector.type == DetectorType::oracle,
-                                 s.failure.events, s.detector.wrench,
-                                 s.controller.dt,  {}};
+    DetectorPlan& d = plan.detector.emplace();
+    d.model = s.airframe;
+    d.kind = s.detector.type == DetectorType::oracle ? DetectorPlan::Kind::oracle
+             : s.detector.type == DetectorType::esc  ? DetectorPlan::Kind::esc
+                                                     : DetectorPlan::Kind::wrench;
+    d.events = s.failure.events;
+    d.settings = s.detector.wrench;
+    d.esc = s.detector.esc;
+    d.dt = s.controller.dt;
     if (s.nominal_cost) {
       plan.detector->spec_for = [s, yaw](const model::RotorFailure& rotors, double t) {
         return isolated_set_spec(s, yaw, rotors, t);

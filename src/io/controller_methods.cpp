@@ -16,7 +16,14 @@ const ControllerMethod& controller_method(ControllerType type) {
 }
 
 std::unique_ptr<sim::FailureDetector> build_detector(const DetectorPlan& d) {
-  if (d.oracle) return std::make_unique<sim::OracleDetector>(d.events);
+  switch (d.kind) {
+    case DetectorPlan::Kind::oracle:
+      return std::make_unique<sim::OracleDetector>(d.events);
+    case DetectorPlan::Kind::esc:
+      return std::make_unique<sim::EscDetector>(model::Airframe(d.model), d.esc, d.dt);
+    case DetectorPlan::Kind::wrench:
+      break;
+  }
   return std::make_unique<sim::WrenchDetector>(model::Airframe(d.model), d.settings, d.dt);
 }
 
@@ -50,8 +57,9 @@ sim::TraceSchema controller_trace_columns(const ControllerPlan& plan) {
   if (plan.nominal && plan.switch_time) columns.push_back(sim::SwitchingController::switch_column());
   if (plan.detector) {
     columns.push_back(sim::SwitchingController::switch_column());
-    if (!plan.detector->oracle)
-      for (auto& c : sim::WrenchDetector::columns()) columns.push_back(c);
+    if (plan.detector->kind == DetectorPlan::Kind::wrench)
+      sim::append(columns, sim::WrenchDetector::columns());
+    if (plan.detector->kind == DetectorPlan::Kind::esc) sim::append(columns, sim::EscDetector::columns());
   }
   return columns;
 }

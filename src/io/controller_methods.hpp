@@ -17,6 +17,7 @@
 #include "io/scenario_schema.hpp"
 #include "ocp/cost_weights.hpp"
 #include "sim/controller.hpp"
+#include "sim/esc_detector.hpp"
 #include "sim/trace_schema.hpp"
 #include "sim/wrench_detector.hpp"
 
@@ -90,16 +91,23 @@ const ControllerMethod& controller_method(ControllerType type);
 /// switch, the controller designed for the failure from `switch_time` on.
 /// A failure detector and what its isolations fly (issue 27).
 struct DetectorPlan {
-  model::AirframeParameters model;        // the controller's model of the vehicle
-  bool oracle = false;                    // the failure known at once: told `events`
+  /// wrench: the accelerometer and gyro against the commands' wrench; esc: each rotor's speed
+  /// against its command; oracle: the failure known at once, told `events`.
+  enum class Kind { wrench, esc, oracle };
+  model::AirframeParameters model;  // the controller's model of the vehicle
+  Kind kind = Kind::wrench;
   std::vector<sim::FailureEvent> events;  // (the oracle's only)
   sim::WrenchDetectorSettings settings;
+  sim::EscDetectorSettings esc;
   double dt = 1e-3;
+  /// The readings its observe() needs besides the gyro.
+  bool needs_specific_force() const { return kind == Kind::wrench; }
+  bool needs_rotor_speeds() const { return kind == Kind::esc; }
   /// The controller for an isolated set of stopped rotors; empty: the detector only watches.
   std::function<ControllerSpec(const model::RotorFailure&, double t)> spec_for;  // t: the isolation's
 };
 
-/// The plan's detector: the oracle told the events, or the wrench detector in the controller's model.
+/// The plan's detector: the oracle told the events, or the wrench or ESC detector in the controller's model.
 std::unique_ptr<sim::FailureDetector> build_detector(const DetectorPlan& plan);
 
 struct ControllerPlan {

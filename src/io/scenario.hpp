@@ -16,6 +16,7 @@
 #include "ocp/bound_formulations.hpp"
 #include "sim/actuators.hpp"
 #include "sim/closed_loop.hpp"
+#include "sim/esc_detector.hpp"
 #include "sim/registry.hpp"
 #include "sim/wrench_detector.hpp"
 #include "solver/solver_settings.hpp"
@@ -100,14 +101,18 @@ struct ControllerSwitch {
 /// with a nominal controller flying first, its isolation reconfigures the controller to the
 /// rotors it isolated (in place of /controller_switch). Without a nominal controller it only
 /// watches: its statistics, alarms and isolations are reported.
-/// `oracle`: the failure known at once (the experiments' reference, sim/oracle_detector.hpp).
-enum class DetectorType { wrench, oracle };
-inline constexpr NameTable<DetectorType, 2> kDetectorTypeNames{
-    {{DetectorType::wrench, "wrench"}, {DetectorType::oracle, "oracle"}}};
+/// `esc`: each rotor's speed from ESC telemetry against its command (it needs /sensors/esc;
+/// sim/esc_detector.hpp). `oracle`: the failure known at once (the experiments' reference,
+/// sim/oracle_detector.hpp).
+enum class DetectorType { wrench, oracle, esc };
+inline constexpr NameTable<DetectorType, 3> kDetectorTypeNames{
+    {{DetectorType::wrench, "wrench"}, {DetectorType::oracle, "oracle"}, {DetectorType::esc, "esc"}}};
 struct DetectorSection {
   bool enabled = false;
   DetectorType type = DetectorType::wrench;
   sim::WrenchDetectorSettings wrench;
+  sim::EscDetectorSettings
+      esc;             // type esc: threshold, persistence, rotor_time_constant, stop_below as wrench's
   double alpha = 0.5;  // horizon growth (16) of a controller an isolation starts (default: /controller/alpha)
 };
 

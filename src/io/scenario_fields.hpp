@@ -271,6 +271,37 @@ inline const std::array kWrenchDetector{
         "the longest an ambiguous isolation waits [s]; then the better fit is taken"),
 };
 
+/// /detector of type "esc", beside the keys it shares with the wrench detector (threshold,
+/// persistence, rotor_time_constant, stop_below).
+inline const std::array kEscDetector{
+    field<&sim::EscDetectorSettings::filter_gain>(
+        "filter_gain", Range::positive, 0, 0,
+        "esc only: K [1/s] of the first-order filter of each rotor's predicted and measured speeds"),
+    field<&sim::EscDetectorSettings::speed_scale>("speed_scale", Range::positive, 0, 0,
+                                                  "esc only: the speed residual that counts 1 in g [rad/s]"),
+    field<&sim::EscDetectorSettings::thrust_coefficient>(
+        "thrust_coefficient", Range::positive, 0, 0,
+        "esc only: the detector's own k_T [N/(rad/s)^2] (T = k_T omega^2) that turns a command into a "
+        "speed; default the AscTec Firefly's, 8.54858e-06 (RotorS firefly.xacro)"),
+};
+/// The keys the ESC detector shares with the wrench detector, with the same meaning and defaults
+/// (configs/README.md documents them once, as the wrench detector's).
+inline const std::array kEscDetectorShared{
+    field<&sim::EscDetectorSettings::threshold>("threshold", Range::positive, 0, 0, ""),
+    field<&sim::EscDetectorSettings::persistence>("persistence", Range::non_negative, 0, 0, ""),
+    field<&sim::EscDetectorSettings::rotor_time_constant>("rotor_time_constant", Range::non_negative, 0, 0,
+                                                          ""),
+    field<&sim::EscDetectorSettings::stop_below>("stop_below", Range::non_negative, 0, 0, ""),
+};
+
+/// /sensors/esc, beside its rate and noise_std.
+inline const std::array kEscTelemetry{
+    field<&sim::SensorSettings::esc_thrust_coefficient>(
+        "thrust_coefficient", Range::positive, 0, 0,
+        "the true rotors' k_T [N/(rad/s)^2]: a rotor of thrust T reads sqrt(T / k_T); default the AscTec "
+        "Firefly's, 8.54858e-06 (RotorS firefly.xacro; 838 rad/s gives 6.0 N, the paper's u_max)"),
+};
+
 inline const std::array kOutput{
     field<&OutputSection::trace>("trace", Range::any, 0, 0, "write `trace.csv`"),
     field<&OutputSection::trace_every>("trace_every", Range::integer, 1, 1000000000L,

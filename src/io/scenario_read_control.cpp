@@ -183,13 +183,31 @@ void read_detector(const json& section, const std::string& file, Scenario& s) {
   DetectorSection& d = s.detector;
   d.enabled = true;
   d.type = r.named("type", DetectorType::wrench, kDetectorTypeNames);
-  read_fields(r, d.wrench, fields::kWrenchDetector);
+  if (d.type == DetectorType::esc) {  // a key of the wrench detector's alone is an error (finish)
+    read_fields(r, d.esc, fields::kEscDetectorShared);
+    read_fields(r, d.esc, fields::kEscDetector);
+  } else {
+    read_fields(r, d.wrench, fields::kWrenchDetector);
+  }
   d.alpha = r.positive("alpha", s.controller.cgmres.solver.alpha);
-  r.finish();
+  r.finish(std::string("of type \"") + std::string(name_of(kDetectorTypeNames, d.type)) + "\"",
+           [](const std::string& key) -> std::string {
+             if (has_field(fields::kEscDetector, key)) return "/detector/type = \"esc\"";
+             if (has_field(fields::kWrenchDetector, key)) return "/detector/type = \"wrench\"";
+             return "";
+           });
   try {
-    sim::validate(d.wrench);
+    if (d.type == DetectorType::esc)
+      sim::validate(d.esc);
+    else
+      sim::validate(d.wrench);
   } catch (const ParameterError& e) {
     throw InputError(file, "/detector" + e.field(), e.what());
+  }
+  if (d.type == DetectorType::esc && !s.simulation.sensors.has_esc) {
+    throw InputError(file, "/detector",
+                     "the ESC detector compares each rotor's speed with its command: it needs "
+                     "/sensors/esc (e.g. {\"rate\": 500})");
   }
   if (d.type == DetectorType::wrench && !s.simulation.sensors.has_accelerometer) {
     throw InputError(file, "/detector",

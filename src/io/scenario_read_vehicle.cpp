@@ -273,6 +273,13 @@ sim::SensorSettings read_sensors(ObjectReader r, const json* section) {
     s.has_accelerometer = true;
     s.accelerometer = read_channel(ObjectReader(*a, r.file(), r.child_path("accelerometer")), true);
   }
+  if (const json* e = r.get("esc"); e && !e->is_null()) {
+    s.has_esc = true;
+    ObjectReader er(*e, r.file(), r.child_path("esc"));
+    read_fields(er, s.esc, fields::kSensorChannel);
+    read_fields(er, s, fields::kEscTelemetry);
+    er.finish();
+  }
   read_fields(r, s, fields::kSensors);
   r.finish();
   return s;

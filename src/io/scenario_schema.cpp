@@ -118,16 +118,20 @@ void controllers(Table& t) {
           "commands, the controller's model). With `nominal_controller` it decides the switch: at each "
           "isolation the controller for the isolated rotors takes over (`/cost`'s when they are the rotors "
           "`/failure` or `/failures` stop, else that set's defaults), in place of `controller_switch`. "
-          "Without one it only watches. Needs `/sensors/accelerometer`. The summary's `detection` and the "
-          "trace's `det_*` columns report it")
-      .key("/detector/type", "`\"wrench\"` or `\"oracle\"`", "`\"wrench\"`",
+          "Without one it only watches. The wrench detector needs `/sensors/accelerometer`, the ESC detector "
+          "`/sensors/esc`. The summary's `detection` and the trace's `det_*` columns report it")
+      .key("/detector/type", "`\"wrench\"`, `\"esc\"` or `\"oracle\"`", "`\"wrench\"`",
            "wrench: the measured thrust and torque against those the commands predict through (3) and (8); "
-           "isolation by least squares over every set of 1 to 3 rotors. oracle: the failure known at once "
+           "isolation by least squares over every set of 1 to 3 rotors. esc (PX4-style): each rotor's "
+           "speed from the ESC telemetry against the speed its command predicts, each rotor isolated on its "
+           "own; it takes threshold, persistence, rotor_time_constant and stop_below as the wrench detector "
+           "and the esc-only keys below. oracle: the failure known at once "
            "(told "
            "the events; isolates each at its first sample with the truth), the reference of the experiments. "
            "A "
            "default reference (22) of an isolated set rises from the isolation; `/cost`'s is taken as given")
       .fields("/detector", fields::kWrenchDetector)
+      .fields("/detector", fields::kEscDetector)
       .key("/detector/alpha", "number > 0", "`/controller/alpha`",
            "horizon growth (16) of the controller an isolation starts, as `/controller_switch/alpha`")
       .section("initial_state", "", "", "Sec. 4.2")
@@ -204,6 +208,13 @@ void sensors(Table& t) {
       .fields("/sensors/accelerometer", fields::kSensorBias)
       .key("/sensors/accelerometer/saturation", "number > 0", "none",
            "the full scale [m/s^2] per axis (e.g. 16 g = 157 m/s^2). Applied after noise and bias")
+      .key("/sensors/esc", "object or null", "none",
+           "issue 27: ESC telemetry, each rotor's speed [rad/s] for the ESC detector (it does not enter the "
+           "state the controller sees): sqrt(T / k_T) of the true rotor's thrust just before each sample, "
+           "held over its own clock, plus noise, never below 0; its noise has a stream of its own. The "
+           "trace gets `esc_w1` ... `esc_w6`")
+      .fields("/sensors/esc", fields::kSensorChannel)
+      .fields("/sensors/esc", fields::kEscTelemetry)
       .fields("/sensors", fields::kSensors);
 }
 

@@ -114,6 +114,10 @@ json sensors_json(const sim::SensorSettings& n) {
             {"body_rates", channel_json(n.body_rates)}};
   write_fields(j["velocity"], n, fields::kSensorVelocity);
   if (n.has_accelerometer) j["accelerometer"] = channel_json(n.accelerometer);
+  if (n.has_esc) {
+    j["esc"] = channel_json(n.esc);
+    write_fields(j["esc"], n, fields::kEscTelemetry);
+  }
   write_fields(j, n, fields::kSensors);
   return j;
 }
@@ -144,7 +148,12 @@ json resolved_json(const Scenario& s) {
   j["sensors"] = sensors_json(s.simulation.sensors);
   if (s.detector.enabled) {
     j["detector"] = {{"type", name_of(kDetectorTypeNames, s.detector.type)}};
-    write_fields(j["detector"], s.detector.wrench, fields::kWrenchDetector);
+    if (s.detector.type == DetectorType::esc) {
+      write_fields(j["detector"], s.detector.esc, fields::kEscDetectorShared);
+      write_fields(j["detector"], s.detector.esc, fields::kEscDetector);
+    } else {
+      write_fields(j["detector"], s.detector.wrench, fields::kWrenchDetector);
+    }
     j["detector"]["alpha"] = s.detector.alpha;
   }
   j["output"] = json::object();

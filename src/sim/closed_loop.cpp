@@ -55,6 +55,7 @@ struct SampleRow {
   const Thrusts& command;            // the controller's command
   const Controller::State* reading;  // the sensors' reading, when not ideal
   const Vec3* specific_force;        // the accelerometer's reading, when there is one
+  const Thrusts* rotor_speeds;       // the ESC telemetry's, when there is one
   const Disturbances* disturbances;  // when active
 };
 
@@ -74,6 +75,9 @@ void write_row(TraceSink& trace, std::vector<double>& row, const SampleRow& samp
   }
   if (sample.specific_force) {
     for (int i = 0; i < 3; ++i) out.put((*sample.specific_force)[i]);
+  }
+  if (sample.rotor_speeds) {
+    for (int i = 0; i < kRotorCount; ++i) out.put((*sample.rotor_speeds)[i]);
   }
   if (sample.disturbances) {
     for (int i = 0; i < 3; ++i) out.put(sample.disturbances->force()[i]);  // disturbances
@@ -130,7 +134,10 @@ RunRecord run_closed_loop(const PlantSettings& p, Actuators& actuators, Controll
   Controller::State x = x0;
   Vec3 true_specific_force = Vec3::Zero();  // just before the next sample, under the held inputs
   const Vec3 no_force = Vec3::Zero();
-  Vec3 first_force = Vec3::Zero();  // the accelerometer's reading at t = 0
+  Vec3 first_force = Vec3::Zero();         // the accelerometer's reading at t = 0
+  Thrusts true_thrusts = Thrusts::Zero();  // the rotors' just before the next sample (for the ESC)
+  const Thrusts no_speeds = Thrusts::Zero();
+  Thrusts first_speeds = Thrusts::Zero();  // the ESC's reading at t = 0
   FailureDetector* const detector = controller.detector();
   Thrusts last_command = Thrusts::Zero();
   for (long k = 0; k <= samples; ++k) {
@@ -142,7 +149,10 @@ RunRecord run_closed_loop(const PlantSettings& p, Actuators& actuators, Controll
     // plant's rotors start (sim/plant.hpp); so at k = 0 it is read after the command, and the
     // detector's first call takes only its start from the gyro.
     const Vec3& specific_force = k == 0 ? no_force : sensors.measure_specific_force(t, true_specific_force);
-    if (detector) detector->observe({t, &reading, &specific_force, &last_command});
+    const Thrusts& rotor_speeds = k == 0 ? no_speeds : sensors.measure_rotor_speeds(t, true_thrusts);
+    if (detector)
+      detector->observe(
+          {t, &reading, &specific_force, &last_command, s.sensors.has_esc ? &rotor_speeds : nullptr});
     const ControlOutput cmd = controller.control(t, reading);
     last_command = cmd.thrusts;
     const Thrusts applied = actuators.apply(t, cmd.thrusts);  // the rotors' set-points
@@ -150,11 +160,13 @@ RunRecord run_closed_loop(const PlantSettings& p, Actuators& actuators, Controll
     if (disturbed) disturbances.next();
     if (k == 0 && s.sensors.has_accelerometer)
       first_force = sensors.measure_specific_force(t, plant.specific_force(applied, disturbances.force()));
+    if (k == 0 && s.sensors.has_esc) first_speeds = sensors.measure_rotor_speeds(t, thrust);
 
     if (trace) {
       write_row(*trace, row,
                 {t, x, thrust, cmd.thrusts, log_reading ? &reading : nullptr,
                  s.sensors.has_accelerometer ? (k == 0 ? &first_force : &specific_force) : nullptr,
+                 s.sensors.has_esc ? (k == 0 ? &first_speeds : &rotor_speeds) : nullptr,
                  disturbed ? &disturbances : nullptr},
                 controller);
     }
@@ -179,6 +191,7 @@ RunRecord run_closed_loop(const PlantSettings& p, Actuators& actuators, Controll
     x = plant.state();
     if (s.sensors.has_accelerometer)
       true_specific_force = plant.specific_force(applied, disturbances.force());
+    if (s.sensors.has_esc) true_thrusts = plant.rotor_thrusts(applied);
     rec.samples = k + 1;
   }
   rec.final_state = x;

@@ -22,6 +22,7 @@ struct DetectorInput {
   const Controller::State* reading = nullptr;  // the state the controller sees (its gyro: w)
   const Vec3* specific_force = nullptr;        // the accelerometer's reading [m/s^2]
   const Thrusts* command = nullptr;            // the command over the sample that ends at t
+  const Thrusts* rotor_speeds = nullptr;       // the ESC telemetry's reading [rad/s]; none: no ESC
 };
 
 /// A decision: from `t` the rotors of `stopped` are taken as stopped (every isolation so far, so

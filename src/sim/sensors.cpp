@@ -56,41 +56,54 @@ Sensors::Sensors(const SensorSettings& settings, double dt)
     : settings_(settings),
       dt_(dt),
       noise_(settings.seed),
-      accelerometer_noise_(settings.seed ^ 0xA5C3E1F0D2B49687ULL) {
+      accelerometer_noise_(settings.seed ^ 0xA5C3E1F0D2B49687ULL),
+      esc_noise_(settings.seed ^ 0x3C6EF372FE94F82BULL) {
   double longest = dt;
   for (const SensorChannel* c : {&settings.position, &settings.attitude, &settings.body_rates}) {
     if (c->rate > 0.0) longest = std::max(longest, 1.0 / c->rate);
   }
   if (settings.has_accelerometer && settings.accelerometer.rate > 0.0)
     longest = std::max(longest, 1.0 / settings.accelerometer.rate);
+  if (settings.has_esc && settings.esc.rate > 0.0) longest = std::max(longest, 1.0 / settings.esc.rate);
   // Enough true states to reach back past the delay and two samples of the slowest channel.
   const auto capacity = static_cast<std::size_t>(std::ceil((settings.delay + 2.0 * longest) / dt)) + 4;
   history_.resize(settings.ideal ? 1 : capacity);
-  if (settings.has_accelerometer) force_history_.resize(capacity);
+  if (settings.has_accelerometer) accelerometer_.history.resize(capacity);
+  if (settings.has_esc) esc_.history.resize(capacity);
 }
 
-const Vec3& Sensors::measure_specific_force(double t, const Vec3& f) {
-  if (!settings_.has_accelerometer) return specific_force_;
-  const std::size_t cap = force_history_.size();
-  force_history_[force_head_] = {t, f};
-  force_head_ = (force_head_ + 1) % cap;
-  force_count_ = std::min(force_count_ + 1, cap);
-  const SensorChannel& c = settings_.accelerometer;
+template <int N>
+const typename Sensors::HeldChannel<N>::Value* Sensors::new_instant(HeldChannel<N>& h, const SensorChannel& c,
+                                                                    double t,
+                                                                    const typename HeldChannel<N>::Value& v) {
+  const std::size_t cap = h.history.size();
+  h.history[h.head] = {t, v};
+  h.head = (h.head + 1) % cap;
+  h.count = std::min(h.count + 1, cap);
   const long sample = latest_index(c, t);
   if (sample < 0) {
-    if (accelerometer_index_ == -2) specific_force_ = f;  // before the first instant: the value at 0
-    accelerometer_index_ = -1;
-    return specific_force_;
+    if (h.index == -2) h.reading = v;  // before the first instant: the value at 0
+    h.index = -1;
+    return nullptr;
   }
-  if (sample <= accelerometer_index_) return specific_force_;
+  if (sample <= h.index) return nullptr;
   // The first kept control sample at or after the instant (1e-9: instants on a control sample).
   const double s = sample_time(c, sample);
-  const Vec3* truth = &force_history_[(force_head_ + cap - 1) % cap].second;
-  for (std::size_t b = 1; b < force_count_; ++b) {
-    const auto& older = force_history_[(force_head_ + cap - 1 - b) % cap];
+  const auto* truth = &h.history[(h.head + cap - 1) % cap].second;
+  for (std::size_t b = 1; b < h.count; ++b) {
+    const auto& older = h.history[(h.head + cap - 1 - b) % cap];
     if (older.first < s - 1e-9) break;
     truth = &older.second;
   }
+  h.index = sample;
+  return truth;
+}
+
+const Vec3& Sensors::measure_specific_force(double t, const Vec3& f) {
+  if (!settings_.has_accelerometer) return accelerometer_.reading;
+  const SensorChannel& c = settings_.accelerometer;
+  const Vec3* truth = new_instant(accelerometer_, c, t, f);
+  if (!truth) return accelerometer_.reading;
   Vec3 n = Vec3::Zero();
   if (c.noise_std > 0.0) {
     n[0] = accelerometer_noise_();
@@ -102,9 +115,22 @@ const Vec3& Sensors::measure_specific_force(double t, const Vec3& f) {
   for (int i = 0; i < 3; ++i) {
     v[i] = std::clamp(v[i] + c.bias[static_cast<std::size_t>(i)], -c.saturation, c.saturation);
   }
-  specific_force_ = v;
-  accelerometer_index_ = sample;
-  return specific_force_;
+  accelerometer_.reading = v;
+  return accelerometer_.reading;
+}
+
+const Thrusts& Sensors::measure_rotor_speeds(double t, const Thrusts& thrust) {
+  if (!settings_.has_esc) return esc_.reading;
+  const Thrusts speed = (thrust.cwiseMax(0.0) / settings_.esc_thrust_coefficient).cwiseSqrt();
+  const SensorChannel& c = settings_.esc;
+  const Thrusts* truth = new_instant(esc_, c, t, speed);
+  if (!truth) return esc_.reading;
+  Thrusts v = *truth;
+  if (c.noise_std > 0.0) {
+    for (int i = 0; i < kRotorCount; ++i) v[i] += c.noise_std * esc_noise_();
+  }
+  esc_.reading = v.cwiseMax(0.0);  // a speed reading is never negative
+  return esc_.reading;
 }
 
 long Sensors::latest_index(const SensorChannel& c, double t) const {

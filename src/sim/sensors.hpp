@@ -52,8 +52,15 @@ struct SensorSettings {
   /// it changes no other channel's draws.
   bool has_accelerometer = false;
   SensorChannel accelerometer;
-  double delay = 0.0;      // every reading is this old when the controller gets it [s]
-  std::uint64_t seed = 1;  // of the noise; the same seed gives the same noise
+  /// ESC telemetry (issue 27): each rotor's speed [rad/s], omega_i = sqrt(T_i / k_T) of its true
+  /// thrust just before each sample (T = k_T omega^2; `esc_thrust_coefficient` is the true
+  /// rotors' k_T), held over its own clock, plus noise, never below 0; for a failure detector, not
+  /// the state reading. Its noise has a stream of its own. No bias or range.
+  bool has_esc = false;
+  SensorChannel esc;
+  double esc_thrust_coefficient = 8.54858e-6;  // the AscTec Firefly's (sim/esc_detector.hpp)
+  double delay = 0.0;                          // every reading is this old when the controller gets it [s]
+  std::uint64_t seed = 1;                      // of the noise; the same seed gives the same noise
 };
 
 /// Deterministic normal deviates: splitmix64-seeded xoshiro256** and the Box-Muller transform,
@@ -94,7 +101,29 @@ class Sensors {
   /// first instant (t < delay) it reads the value at t = 0.
   const Vec3& measure_specific_force(double t, const Vec3& f);
 
+  /// The ESC telemetry's reading at control sample t, from the rotors' true thrusts just before t
+  /// (CvodePlant::rotor_thrusts after the sample that ends at t; at t = 0, under the first
+  /// command), held over the ESC's clock as the accelerometer's. Call once per sample.
+  const Thrusts& measure_rotor_speeds(double t, const Thrusts& thrust);
+
  private:
+  /// A channel of true values given at the control samples and read on its own clock (the
+  /// accelerometer, the ESC): a ring of (t_k, value), and the value of the first kept control
+  /// sample at or after each of its instants.
+  template <int N>
+  struct HeldChannel {
+    using Value = Eigen::Matrix<double, N, 1>;
+    std::vector<std::pair<double, Value>> history;
+    std::size_t head = 0, count = 0;
+    long index = -2;  // the latest instant read; -1: before the first; -2: no call yet
+    Value reading = Value::Zero();
+  };
+  // Keeps (t, v) in h; the true value of a new instant of c at t, or nullptr when none came
+  // (before the first instant the reading is the value at t = 0).
+  template <int N>
+  const typename HeldChannel<N>::Value* new_instant(HeldChannel<N>& h, const SensorChannel& c, double t,
+                                                    const typename HeldChannel<N>::Value& v);
+
   struct Sample {
     double t;
     State x;
@@ -120,12 +149,11 @@ class Sensors {
   double previous_position_t_ = 0.0;
   bool have_previous_position_ = false;
   State reading_ = State::Zero();
-  // The accelerometer's history of (t_k, f(t_k^-)), its own noise, its last instant and reading.
-  std::vector<std::pair<double, Vec3>> force_history_;
-  std::size_t force_head_ = 0, force_count_ = 0;
+  // The accelerometer's f(t_k^-) and the ESC's rotor speeds, each with its own noise.
+  HeldChannel<3> accelerometer_;
   NormalNoise accelerometer_noise_;
-  long accelerometer_index_ = -2;
-  Vec3 specific_force_ = Vec3::Zero();
+  HeldChannel<kRotorCount> esc_;
+  NormalNoise esc_noise_;
 };
 
 }  // namespace hexmpc::sim

@@ -64,6 +64,9 @@ TraceSchema sensor_columns(const SensorSettings& sensors) {
   if (sensors.has_accelerometer) {
     for (const char* n : {"acc_x", "acc_y", "acc_z"}) c.push_back({n, "m/s^2", "sensors"});
   }
+  if (sensors.has_esc) {
+    for (int i = 1; i <= kRotorCount; ++i) c.push_back({"esc_w" + std::to_string(i), "rad/s", "sensors"});
+  }
   return c;
 }
 

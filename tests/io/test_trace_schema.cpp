@@ -13,6 +13,7 @@
 #include "io/scenario.hpp"
 #include "sim/cgmres_report.hpp"
 #include "sim/closed_loop.hpp"
+#include "sim/esc_detector.hpp"
 #include "sim/sensors.hpp"
 #include "sim/switching_controller.hpp"
 #include "sim/wrench_detector.hpp"
@@ -70,6 +71,28 @@ TEST(TraceSchema, TheEstimateCountsEveryColumnTheRunWritesAndBoundsItsBytes) {
   EXPECT_LE(e.trace_bytes, 1.5 * actual);
 }
 
+TEST(TraceSchema, TheEscTelemetryAndDetectorColumnsArePlannedAsWritten) {
+  const auto dir = scratch_dir();
+  const std::string file = source_path("configs/detection/hover.json").string();
+  const std::vector<std::string> sets{"/simulation/duration=2.05", "/simulation/recovery/window=0.01",
+                                      "/sensors/esc={\"rate\": 1000}", "/detector/type=esc"};
+  std::vector<std::string> args{"run", file, "--out", (dir / "run").string(), "-q"};
+  for (const auto& s : sets) args.insert(args.end(), {"--set", s});
+  const CliResult r = run_cli(args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string trace = read_file(dir / "run" / "trace.csv");
+  const std::vector<std::string> header = split(trace.substr(0, trace.find('\n')));
+  const io::Scenario s = io::load_scenario(file, sets);
+  EXPECT_EQ(sim::column_names(io::trace_schema(io::plan_controllers(s, {}), s.simulation, s.plant)), header);
+  EXPECT_EQ(io::estimate_run(s, true).trace_columns, static_cast<double>(header.size()));
+  const auto at = [&](const std::string& c) {
+    return std::find(header.begin(), header.end(), c) - header.begin();
+  };
+  EXPECT_EQ(at("esc_w1"), at("acc_z") + 1);
+  EXPECT_EQ(at("det_r_w6"), at("det_statistic") + 6);
+  EXPECT_EQ(at("det_r_thrust"), static_cast<long>(header.size()));  // the wrench detector's are not there
+}
+
 TEST(TraceSchema, EveryColumnHasOneNameAUnitEntryAndAKnownProducer) {
   const auto dir = scratch_dir();
   const io::Scenario s = io::load_scenario(source_path("configs/experiment/fto.json"), kEveryColumn);
@@ -117,6 +140,9 @@ std::string render_trace_columns_doc() {
   sim::SensorSettings accelerometer = sensors;
   accelerometer.has_accelerometer = true;
   const sim::TraceSchema with_accelerometer = sim::sensor_columns(accelerometer);
+  sim::SensorSettings esc = accelerometer;
+  esc.has_esc = true;
+  const sim::TraceSchema with_esc = sim::sensor_columns(esc);
   sim::TraceSchema detector{sim::SwitchingController::switch_column()};
   for (const auto& c : sim::WrenchDetector::columns()) detector.push_back(c);
   struct Producer {
@@ -131,6 +157,8 @@ std::string render_trace_columns_doc() {
       {"with `/sensors/accelerometer`",
        sim::TraceSchema(with_accelerometer.begin() + static_cast<long>(sim::sensor_columns(sensors).size()),
                         with_accelerometer.end())},
+      {"with `/sensors/esc`",
+       sim::TraceSchema(with_esc.begin() + static_cast<long>(with_accelerometer.size()), with_esc.end())},
       {"with `/plant/disturbance`", sim::disturbance_columns(true)},
       {"C/GMRES (`fischer_burmeister` bounds: `u*_dummy` hold nu_lo, in 1/N); with corrections "
        "(`safeguard_corrections` > 0 or `method` converged) `newton_steps`, `corrected_opt_error`; with "
@@ -140,7 +168,9 @@ std::string render_trace_columns_doc() {
       {"with a controller switch (Sec. 5)", {sim::SwitchingController::switch_column()}},
       {"with `/detector` (which controller flies, then the wrench detector's statistics; the oracle has "
        "none)",
-       detector}};
+       detector},
+      {"with `/detector/type` `\"esc\"`, in place of the wrench detector's after `controller`",
+       sim::EscDetector::columns()}};
   std::ostringstream md;
   md << "# trace.csv columns\n\n"
      << "Generated from the producers' tables (src/sim/trace_schema.hpp, src/sim/cgmres_report.cpp) by\n"

@@ -190,3 +190,48 @@ def test_a_standalone_detector_isolates_as_the_controllers_own():
     assert det.isolations == [] and det.alarms == []
     with pytest.raises(ValueError, match="/detector"):
         hexmpc.Detector(config("paper/case1.json"))
+
+
+def test_a_python_loop_with_the_esc_detector_reproduces_hexmpc_run():
+    """Issue 27: Plant.rotor_speeds (the ESC telemetry) into Controller.update reconfigures as
+    `hexmpc run` does with the ESC detector: the same isolation, the same trace to 1e-12, and a
+    standalone Detector of the same scenario isolates at the same time."""
+    scenario = config("detection/fto.json")
+    sets = {"/simulation/duration": 5.3, "/sensors/esc": {"rate": 1000, "noise_std": 5},
+            "/detector/type": "esc"}
+    reference = hexmpc.run(scenario, set=sets)
+    plant = hexmpc.Plant(scenario, set=sets)
+    ctrl = hexmpc.Controller(scenario, set=sets)
+    det = hexmpc.Detector(scenario, set=sets)
+    assert det.name == "esc"
+    with pytest.raises(ValueError, match="rotor_speeds=plant.rotor_speeds"):
+        ctrl.reset(plant.t, plant.state)
+    x = plant.measure()
+    assert np.all(plant.rotor_speeds == 0.0)  # at t = 0 the ESC reads with the first set-points
+    u = ctrl.reset(plant.t, x, rotor_speeds=plant.rotor_speeds)
+    det.observe(plant.t, x, command=np.zeros(6), rotor_speeds=plant.rotor_speeds)
+    states, speeds, isolated_at = [], [], []
+    while True:
+        states.append(plant.state)
+        if plant.done:
+            break
+        plant.step(u)
+        if plant.k == 1:
+            speeds.append(plant.rotor_speeds)  # the t = 0 reading, after the first step
+        x = plant.measure()
+        speeds.append(plant.rotor_speeds)
+        if det.observe(plant.t, x, command=u, rotor_speeds=plant.rotor_speeds):
+            isolated_at.append(plant.t)
+        u = ctrl.update(plant.t, x, rotor_speeds=plant.rotor_speeds)
+    isolations = ctrl.isolations
+    assert [i["stopped_rotors"] for i in isolations] == [[6]]
+    assert 5.0 < isolations[0]["t"] <= 5.02
+    expected = reference.summary["detection"]["isolations"]
+    assert isolations[0]["t"] == pytest.approx(expected[0]["t"], abs=1e-12)
+    assert isolated_at == [isolations[0]["t"]]
+    tr = reference.trace
+    np.testing.assert_allclose(np.array(states), np.column_stack([tr[c] for c in STATE]), rtol=0, atol=1e-12)
+    esc = np.column_stack([tr["esc_w%d" % i] for i in range(1, 7)])
+    np.testing.assert_allclose(np.array(speeds)[: len(esc)], esc, rtol=0, atol=1e-9)
+    with pytest.raises(ValueError, match="rotor_speeds"):
+        det.observe(plant.t + 1.0, x, command=u)

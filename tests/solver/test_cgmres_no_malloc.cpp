@@ -21,6 +21,7 @@ void hexmpc_test_count_eigen_assert_failure();
 #include <string>
 #include <vector>
 
+#include "sim/esc_detector.hpp"
 #include "sim/wrench_detector.hpp"
 #include "solver/cgmres_solver.hpp"
 #include "support/new_via_malloc.hpp"
@@ -191,6 +192,30 @@ TEST(DetectorNoMalloc, ObserveDoesNotAllocate) {
     x[6] += k >= 100 ? 1e-3 : 0.0;
     Armed armed;
     d.observe({1e-3 * k, &x, &f, &u});
+    test::count_operator_new = false;
+    ASSERT_EQ(g_eigen_assert_failures, 0) << k;
+    ASSERT_EQ(test::operator_new_calls, 0) << k;
+  }
+  EXPECT_EQ(d.alarms().size(), 1u);
+  EXPECT_TRUE(d.isolations().empty());
+}
+
+// The ESC detector's too, with the ESC's reading (the same rule: an isolation may allocate).
+TEST(DetectorNoMalloc, EscObserveDoesNotAllocate) {
+  const model::Airframe a;
+  sim::EscDetectorSettings settings;
+  settings.persistence = 1.0;
+  sim::EscDetector d(a, settings, 1e-3);
+  sim::Controller::State x = sim::Controller::State::Zero();
+  x[9] = 1;
+  const Thrusts u = Thrusts::Constant(a.hover_thrust_six());
+  Thrusts speeds = (u / settings.thrust_coefficient).cwiseSqrt();
+  const Vec3 f(0.0, 0.0, a.gravity());
+  d.observe({0.0, &x, &f, &u, &speeds});
+  for (int k = 1; k <= 200; ++k) {
+    if (k == 100) speeds[5] = 0.0;  // rotor 6 reads no speed: the alarm rises
+    Armed armed;
+    d.observe({1e-3 * k, &x, &f, &u, &speeds});
     test::count_operator_new = false;
     ASSERT_EQ(g_eigen_assert_failures, 0) << k;
     ASSERT_EQ(test::operator_new_calls, 0) << k;

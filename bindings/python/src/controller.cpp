@@ -70,16 +70,18 @@ class Controller {
   }
 
   /// A fresh controller: the start-up solve of (17) at t0 from x0 (step 1) and its command.
-  Thrusts reset(double t0, const State& x0, const std::optional<Vec3>& specific_force) {
+  Thrusts reset(double t0, const State& x0, const std::optional<Vec3>& specific_force,
+                const std::optional<Thrusts>& rotor_speeds) {
     const auto lock = claim(busy_, "Controller.reset");
     controller_ = io::build_controller(plan_);
     started_ = false;
     last_command_ = Thrusts::Zero();
-    return step(t0, x0, specific_force);
+    return step(t0, x0, specific_force, rotor_speeds);
   }
 
   /// The command for the sample starting at t from the measured state x (steps 2-4).
-  Thrusts update(double t, const State& x, const std::optional<Vec3>& specific_force) {
+  Thrusts update(double t, const State& x, const std::optional<Vec3>& specific_force,
+                 const std::optional<Thrusts>& rotor_speeds) {
     const auto lock = claim(busy_, "Controller.update");
     if (!started_)
       throw py::value_error(
@@ -88,7 +90,7 @@ class Controller {
       throw py::value_error("Controller.update: " + at_time(t) + " is not after the last sample's " +
                             at_time(t_));
     }
-    return step(t, x, specific_force);
+    return step(t, x, specific_force, rotor_speeds);
   }
 
   const io::Scenario& scenario() const { return s_; }
@@ -125,13 +127,18 @@ class Controller {
   }
 
  private:
-  Thrusts step(double t, const State& x, const std::optional<Vec3>& specific_force) {
+  Thrusts step(double t, const State& x, const std::optional<Vec3>& specific_force,
+               const std::optional<Thrusts>& rotor_speeds) {
     sim::FailureDetector* detector = controller_->detector();
-    const bool needs_force = plan_.detector && !plan_.detector->oracle;
-    if (needs_force && !specific_force) {
+    if (plan_.detector && plan_.detector->needs_specific_force() && !specific_force) {
       throw py::value_error(
           "this scenario's controller reconfigures on its /detector's isolations: pass "
           "specific_force=plant.accelerometer (the accelerometer's reading at this sample)");
+    }
+    if (plan_.detector && plan_.detector->needs_rotor_speeds() && !rotor_speeds) {
+      throw py::value_error(
+          "this scenario's controller reconfigures on its ESC detector's isolations: pass "
+          "rotor_speeds=plant.rotor_speeds (the ESC telemetry's reading at this sample)");
     }
     sim::ControlOutput out;
     std::vector<double> extra(columns_.size(), 0.0);
@@ -140,7 +147,9 @@ class Controller {
       // As the closed loop does (sim/closed_loop.cpp): the detector sees this sample's readings and
       // the command of the sample that ended here, before the controller is asked.
       const Vec3 none = Vec3::Zero();
-      if (detector) detector->observe({t, &x, specific_force ? &*specific_force : &none, &last_command_});
+      if (detector)
+        detector->observe({t, &x, specific_force ? &*specific_force : &none, &last_command_,
+                           rotor_speeds ? &*rotor_speeds : nullptr});
       out = controller_->control(t, x);
       sim::RowCursor cursor(extra.data(), extra.size());
       controller_->trace_values(cursor);
@@ -201,6 +210,8 @@ class Plant {
     applied_ = Thrusts::Zero();
     true_specific_force_ = plant_->specific_force(Thrusts::Zero(), disturbances_->force());  // before t = 0
     specific_force_ = Vec3::Zero();
+    rotor_speeds_ = Thrusts::Zero();
+    true_thrusts_ = Thrusts::Zero();
     snapshot();
     return state_;
   }
@@ -229,7 +240,15 @@ class Plant {
     measured_ = true;
     const State& reading = sensors_->measure(t(), state_);
     specific_force_ = sensors_->measure_specific_force(t(), true_specific_force_);
+    // As the closed loop: the ESC's first reading comes with the first set-points (in step()).
+    if (k_ > 0) rotor_speeds_ = sensors_->measure_rotor_speeds(t(), true_thrusts_);
     return reading;
+  }
+  /// The ESC telemetry's rotor speeds at this sample (after measure(); at t = 0 after step()),
+  /// None without /sensors/esc.
+  py::object rotor_speeds() const {
+    if (!vehicle_.loop.sensors.has_esc) return py::none();
+    return py::cast(Thrusts(rotor_speeds_));
   }
   /// The accelerometer's reading at this sample (after measure()), None without one.
   py::object accelerometer() const {
@@ -254,6 +273,8 @@ class Plant {
       sensors_->measure_specific_force(t(), true_specific_force_);
     }
     applied_ = actuators_->apply(t(), command);
+    if (k_ == 0 && vehicle_.loop.sensors.has_esc)
+      rotor_speeds_ = sensors_->measure_rotor_speeds(t(), plant_->rotor_thrusts(applied_));
     if (vehicle_.plant.disturbance.active()) disturbances_->next();
     try {
       py::gil_scoped_release release;
@@ -265,6 +286,7 @@ class Plant {
     measured_ = false;
     if (vehicle_.loop.sensors.has_accelerometer)
       true_specific_force_ = plant_->specific_force(applied_, disturbances_->force());
+    if (vehicle_.loop.sensors.has_esc) true_thrusts_ = plant_->rotor_thrusts(applied_);
     snapshot();
     return state_;
   }
@@ -293,6 +315,7 @@ class Plant {
   Thrusts applied_ = Thrusts::Zero(), thrusts_ = Thrusts::Zero();
   Vec3 force_ = Vec3::Zero(), torque_ = Vec3::Zero();
   Vec3 true_specific_force_ = Vec3::Zero(), specific_force_ = Vec3::Zero();
+  Thrusts true_thrusts_ = Thrusts::Zero(), rotor_speeds_ = Thrusts::Zero();  // the ESC's truth and reading
   long steps_ = 0, saturated_ = 0;
 };
 
@@ -311,12 +334,15 @@ command, raises NumericalError.)")
       .def(py::init<const py::object&, const py::object&, bool>(), py::arg("scenario"),
            py::arg("set") = py::none(), py::arg("allow_large") = false)
       .def("reset", &Controller::reset, py::arg("t0"), py::arg("x0"), py::arg("specific_force") = py::none(),
+           py::arg("rotor_speeds") = py::none(),
            "A fresh controller: the start-up solve at t0 from x0; returns the six thrusts [N]. With a "
-           "/detector, specific_force is the accelerometer's reading (Plant.accelerometer)")
+           "/detector, specific_force is the accelerometer's reading (Plant.accelerometer) and, for an "
+           "ESC detector, rotor_speeds the ESC telemetry's (Plant.rotor_speeds)")
       .def("update", &Controller::update, py::arg("t"), py::arg("x"), py::arg("specific_force") = py::none(),
+           py::arg("rotor_speeds") = py::none(),
            "The six commanded thrusts [N] for the sample starting at t, from the measured state x (one "
-           "C/GMRES update). With a /detector, its detector first sees x, specific_force and the last "
-           "command, and an isolation reconfigures the controller, as in `hexmpc run`")
+           "C/GMRES update). With a /detector, its detector first sees x, specific_force (rotor_speeds) "
+           "and the last command, and an isolation reconfigures the controller, as in `hexmpc run`")
       .def_property_readonly(
           "isolations", &Controller::isolations,
           "The detector's isolations so far: dicts {t, stopped_rotors, efficiency, statistic, residual_left, "
@@ -388,6 +414,10 @@ saturation, the sensors and the disturbances, one control sample at a time, as `
           "accelerometer", &Plant::accelerometer,
           "The accelerometer's reading of this sample's measure() [m/s^2, body axes], None "
           "without /sensors/accelerometer")
+      .def_property_readonly(
+          "rotor_speeds", &Plant::rotor_speeds,
+          "The ESC telemetry's six rotor speeds of this sample's measure() [rad/s] (at t = 0: after the "
+          "first step(), as the closed loop reads it with the first set-points), None without /sensors/esc")
       .def_property_readonly("integrator_steps", &Plant::integrator_steps, "CVODE's internal steps so far")
       .def_property_readonly("saturated_samples", &Plant::saturated_samples,
                              "Steps in which the actuators clipped a working rotor's command");

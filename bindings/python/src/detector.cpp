@@ -53,21 +53,25 @@ class Detector {
     t_ = -std::numeric_limits<double>::infinity();
   }
 
-  bool observe(double t, const State& x, const std::optional<Vec3>& specific_force, const Thrusts& command) {
+  bool observe(double t, const State& x, const std::optional<Vec3>& specific_force, const Thrusts& command,
+               const std::optional<Thrusts>& rotor_speeds) {
     std::unique_lock<std::mutex> lock(busy_, std::try_to_lock);
     if (!lock) throw std::runtime_error("Detector.observe: in use by another thread");
     if (!(t > t_)) {
       throw py::value_error("Detector.observe: t = " + std::to_string(t) +
                             " s is not after the last sample's");
     }
-    if (!plan_.oracle && !specific_force)
+    if (plan_.needs_specific_force() && !specific_force)
       throw py::value_error("the wrench detector needs specific_force=plant.accelerometer");
+    if (plan_.needs_rotor_speeds() && !rotor_speeds)
+      throw py::value_error("the ESC detector needs rotor_speeds=plant.rotor_speeds");
     const Vec3 none = Vec3::Zero();
     bool isolated = false;
     std::vector<double> values(columns_.size(), 0.0);
     {
       py::gil_scoped_release release;
-      isolated = detector_->observe({t, &x, specific_force ? &*specific_force : &none, &command});
+      isolated = detector_->observe({t, &x, specific_force ? &*specific_force : &none, &command,
+                                     rotor_speeds ? &*rotor_speeds : nullptr});
       sim::RowCursor cursor(values.data(), values.size());
       detector_->trace_values(cursor);
       cursor.finish();
@@ -131,6 +135,7 @@ void bind_detector(py::module_& m) {
 
     d = hexmpc.Detector("configs/detection/fto.json")
     isolated = d.observe(t, x, specific_force, command)   # every control sample
+    # (an ESC detector: d.observe(t, x, command=command, rotor_speeds=plant.rotor_speeds))
 
 x is the state the controller sees (its gyro: x[6:9]), specific_force the accelerometer's reading
 (Plant.accelerometer), command the six thrusts commanded over the sample that ends at t. It only
@@ -139,7 +144,7 @@ detector of `hexmpc run`, in the controller's model of the vehicle (/airframe, n
       .def(py::init<const py::object&, const py::object&>(), py::arg("scenario"), py::arg("set") = py::none())
       .def("reset", &Detector::reset, "A fresh detector: no alarm, no isolation")
       .def("observe", &Detector::observe, py::arg("t"), py::arg("x"), py::arg("specific_force") = py::none(),
-           py::arg("command") = Thrusts::Zero(),
+           py::arg("command") = Thrusts::Zero(), py::arg("rotor_speeds") = py::none(),
            "One sample; True when it isolated a failure at it. t must increase from call to call")
       .def_property_readonly("isolations", &Detector::isolations,
                              "dicts {t, stopped_rotors, efficiency, statistic, residual_left, "

@@ -1,0 +1,157 @@
+#include "sim/esc_detector.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "model/errors.hpp"
+
+namespace hexmpc::sim {
+
+void validate(const EscDetectorSettings& s) {
+  const auto positive = [](double v, const char* field, const char* what) {
+    if (!(std::isfinite(v) && v > 0.0)) throw ParameterError(field, std::string("expected ") + what);
+  };
+  positive(s.threshold, "/threshold", "a threshold > 0");
+  if (!(std::isfinite(s.persistence) && s.persistence >= 0.0))
+    throw ParameterError("/persistence", "expected a time >= 0 [s]");
+  if (!(std::isfinite(s.rotor_time_constant) && s.rotor_time_constant >= 0.0))
+    throw ParameterError("/rotor_time_constant", "expected a time constant >= 0 [s]");
+  if (!(s.stop_below >= 0.0 && s.stop_below < 1.0))
+    throw ParameterError("/stop_below", "expected an efficiency in [0, 1)");
+  positive(s.filter_gain, "/filter_gain", "a gain > 0 [1/s]");
+  positive(s.speed_scale, "/speed_scale", "a scale > 0 [rad/s]");
+  positive(s.thrust_coefficient, "/thrust_coefficient", "a thrust coefficient k_T > 0 [N/(rad/s)^2]");
+}
+
+EscDetector::EscDetector(const model::Airframe& model, const EscDetectorSettings& settings, double dt)
+    : model_(model),
+      s_(settings),
+      dt_(dt),
+      lag_decay_(settings.rotor_time_constant > 0.0 ? std::exp(-dt / settings.rotor_time_constant) : 0.0),
+      filter_step_(1.0 - std::exp(-settings.filter_gain * dt)) {
+  validate(s_);
+  isolations_.reserve(8);
+  alarms_.reserve(256);
+}
+
+bool EscDetector::observe(const DetectorInput& in) {
+  if (!started_) {  // t = 0: nothing commanded yet
+    started_ = true;
+    return false;
+  }
+  if (!in.rotor_speeds) throw std::invalid_argument("the ESC detector needs the rotor speeds (/sensors/esc)");
+  Thrusts set;
+  for (int i = 0; i < kRotorCount; ++i) {
+    set[i] = std::clamp((*in.command)[i], model_.u_min(), model_.u_max()) *
+             efficiency_[static_cast<std::size_t>(i)];
+  }
+  // Its lag starts spun up to the first command, as the plant's rotors do (sim/plant.hpp).
+  predicted_ = s_.rotor_time_constant > 0.0 && commanded_
+                   ? Thrusts(lag_decay_ * predicted_ + (1.0 - lag_decay_) * set)
+                   : set;
+  const Thrusts speed = (predicted_.cwiseMax(0.0) / s_.thrust_coefficient).cwiseSqrt();
+  // Both filters start at the first prediction: a start from one noisy reading would be a
+  // transient of the noise's full size (a rotor already failed shows within a few 1 / K).
+  if (!commanded_) filtered_predicted_ = filtered_measured_ = speed;
+  filtered_predicted_ += filter_step_ * (speed - filtered_predicted_);
+  filtered_measured_ += filter_step_ * (*in.rotor_speeds - filtered_measured_);
+  commanded_ = true;
+  residual_ = filtered_predicted_ - filtered_measured_;
+  const model::RotorFailure before = isolations_.empty() ? model::RotorFailure{} : isolations_.back().stopped;
+  statistic_ = 0.0;
+  for (int i = 0; i < kRotorCount; ++i)
+    if (before.is_working(i + 1)) statistic_ = std::max(statistic_, std::abs(residual_[i]) / s_.speed_scale);
+  if (statistic_ > max_statistic_) {
+    max_statistic_ = statistic_;
+    max_statistic_t_ = in.t;
+  }
+  if (statistic_ <= s_.threshold) {
+    if (alarmed_) alarms_.back().cleared = true;
+    alarmed_ = false;
+    return false;
+  }
+  if (!alarmed_) {
+    alarmed_ = true;
+    alarm_t_ = in.t;
+    alarms_.push_back({in.t, statistic_, false});
+  }
+  if (in.t - alarm_t_ < s_.persistence - 1e-9) return false;
+
+  // Every rotor over the threshold, each on its own speeds; stops beyond max_stopped are left
+  // out, the largest residuals first.
+  Isolation iso;
+  iso.t = in.t;
+  iso.statistic = statistic_;
+  iso.efficiency = efficiency_;
+  int room = s_.max_stopped - (kRotorCount - before.working_count());
+  std::array<int, kRotorCount> order{0, 1, 2, 3, 4, 5};
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return std::abs(residual_[a]) > std::abs(residual_[b]); });
+  bool named = false;
+  for (const int i : order) {
+    const auto k = static_cast<std::size_t>(i);
+    if (before.is_stopped(i + 1) || std::abs(residual_[i]) / s_.speed_scale <= s_.threshold) continue;
+    const double measured = std::max(filtered_measured_[i], 0.0);
+    const double predicted = filtered_predicted_[i];
+    // Faster than its command: stuck at a thrust (a stop for the controller).
+    double e = measured < predicted ? efficiency_[k] * std::pow(measured / predicted, 2) : 0.0;
+    if (e < s_.stop_below) {
+      if (room <= 0) continue;
+      --room;
+      e = 0.0;
+    }
+    iso.efficiency[k] = e;
+    named = true;
+  }
+  if (!named) return false;  // only stops, and no room for them
+  std::vector<int> stopped;
+  for (int i = 0; i < kRotorCount; ++i)
+    if (iso.efficiency[static_cast<std::size_t>(i)] == 0.0) stopped.push_back(i + 1);
+  iso.stopped = model::RotorFailure::stopped(stopped);
+  // What the isolation leaves unexplained: the largest residual of a rotor it did not name.
+  for (int i = 0; i < kRotorCount; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (iso.efficiency[k] == efficiency_[k] && before.is_working(i + 1))
+      iso.residual_left = std::max(iso.residual_left, std::abs(residual_[i]) / s_.speed_scale);
+  }
+  // The prediction takes the isolated efficiencies, its lag state too; each named rotor's filters
+  // restart from its reading.
+  for (int i = 0; i < kRotorCount; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (iso.efficiency[k] == efficiency_[k]) continue;
+    predicted_[i] = efficiency_[k] > 0.0 ? predicted_[i] * iso.efficiency[k] / efficiency_[k] : 0.0;
+    filtered_predicted_[i] = filtered_measured_[i];
+    efficiency_[k] = iso.efficiency[k];
+  }
+  isolations_.push_back(iso);
+  alarmed_ = false;
+  return true;
+}
+
+TraceSchema EscDetector::columns() {
+  TraceSchema c{{"det_statistic", "", "detector"}};
+  for (int i = 1; i <= kRotorCount; ++i) c.push_back({"det_r_w" + std::to_string(i), "rad/s", "detector"});
+  c.push_back({"det_alarm", "", "detector"});
+  return c;
+}
+
+void EscDetector::trace_values(RowCursor& out) const {
+  out.put(statistic_);
+  for (int i = 0; i < kRotorCount; ++i) out.put(residual_[i]);
+  out.put(alarmed_ ? 1.0 : 0.0);
+}
+
+Report EscDetector::figures() const {
+  return {{"threshold", "", s_.threshold},
+          {"persistence", "s", s_.persistence},
+          {"rotor_time_constant", "s", s_.rotor_time_constant},
+          {"stop_below", "", s_.stop_below},
+          {"filter_gain", "1/s", s_.filter_gain},
+          {"speed_scale", "rad/s", s_.speed_scale},
+          {"thrust_coefficient", "N s^2", s_.thrust_coefficient},
+          {"max_statistic", "", max_statistic_},
+          {"max_statistic_t", "s", max_statistic_t_}};
+}
+
+}  // namespace hexmpc::sim

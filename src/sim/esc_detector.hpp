@@ -1,0 +1,81 @@
+#pragma once
+// A rotor-failure detector on ESC telemetry (issue 27's comparison, after PX4's motor failure
+// detector, which compares each ESC's current with what its command predicts, against a threshold
+// held for a time). Here the ESC reports each rotor's speed omega_i (sim/sensors.hpp); the
+// detector predicts it from the command: the thrust the command asks, clipped to [u_min, u_max]
+// and times the efficiency isolated so far (through the detector's own rotor lag when it models
+// one), as a speed omega = sqrt(T / k_T) with the detector's own thrust coefficient k_T (the
+// true vehicle's is hidden from it, as /plant is).
+//
+// Each rotor's predicted and measured speeds pass the same first-order filter of gain K; the
+// residual r_i is their difference, and the statistic g_i = |r_i| / speed_scale, g = max_i g_i.
+// Decision: g over the threshold for `persistence` seconds. Isolation: every rotor whose g_i is
+// over the threshold then, each on its own reading: its efficiency is the ratio of the filtered
+// speeds squared, (omega_measured / omega_predicted)^2 times the efficiency before; below
+// `stop_below`, or a rotor faster than its command (stuck at a thrust: no input a controller can
+// use), it is a stop. The channel is per rotor, so the opposite pairs that the wrench cannot tell
+// apart (sim/wrench_detector.hpp) are no ambiguity here; a rotor the controller holds near idle
+// still turns at sqrt(u_min / k_T) (111 rad/s at u_min = 0.1046 N), so its stop shows. A rotor
+// commanded to 0 N shows nothing, and loses nothing.
+#include <array>
+
+#include "model/airframe.hpp"
+#include "sim/failure_detector.hpp"
+
+namespace hexmpc::sim {
+
+/// k_T of the AscTec Firefly's rotors, "motor_constant" 8.54858e-06 N/(rad/s)^2 in the RotorS
+/// simulator's firefly.xacro (ETH Zurich ASL); with its max_rot_velocity 838 rad/s it gives 6.0 N,
+/// the paper's u_max (Table 4).
+inline constexpr double kFireflyThrustCoefficient = 8.54858e-6;
+
+struct EscDetectorSettings {
+  double threshold = 5.0;            // on the normalised statistic g
+  double persistence = 0.01;         // [s] g above the threshold this long before an isolation
+  double rotor_time_constant = 0.0;  // [s] the detector's own model of a rotor lag (0: none)
+  double stop_below = 0.3;           // an isolated efficiency below this is a stop
+  double filter_gain = 200.0;        // K [1/s] of the speeds' first-order filter
+  double speed_scale = 10.0;         // [rad/s] what one unit of g is in speed
+  double thrust_coefficient = kFireflyThrustCoefficient;  // the detector's k_T [N/(rad/s)^2]
+  int max_stopped = 3;                                    // stopped rotors in all, at most
+};
+
+/// Throws ParameterError naming the field (relative to /detector) when a setting is out of range.
+void validate(const EscDetectorSettings& s);
+
+class EscDetector final : public FailureDetector {
+ public:
+  EscDetector(const model::Airframe& model, const EscDetectorSettings& settings, double dt);
+
+  std::string name() const override { return "esc"; }
+  /// Needs in.rotor_speeds (throws std::invalid_argument without them).
+  bool observe(const DetectorInput& in) override;
+  const std::vector<Isolation>& isolations() const override { return isolations_; }
+  const std::vector<Alarm>& alarms() const override { return alarms_; }
+  TraceSchema trace_columns() const override { return columns(); }
+  static TraceSchema columns();
+  void trace_values(RowCursor& out) const override;
+  Report figures() const override;
+
+  /// The last sample's speed residuals (predicted - measured, filtered) [rad/s] and statistic.
+  const Thrusts& speed_residual() const { return residual_; }
+  double statistic() const { return statistic_; }
+
+ private:
+  model::Airframe model_;
+  EscDetectorSettings s_;
+  double dt_, lag_decay_, filter_step_;
+  std::array<double, kRotorCount> efficiency_{1, 1, 1, 1, 1, 1};
+  bool started_ = false, commanded_ = false;
+  Thrusts predicted_ = Thrusts::Zero();  // thrusts over the sample that just ended (after the lag)
+  Thrusts filtered_predicted_ = Thrusts::Zero(), filtered_measured_ = Thrusts::Zero();  // speeds
+  Thrusts residual_ = Thrusts::Zero();
+  double statistic_ = 0.0;
+  bool alarmed_ = false;
+  double alarm_t_ = 0.0;
+  double max_statistic_ = 0.0, max_statistic_t_ = 0.0;
+  std::vector<Isolation> isolations_;
+  std::vector<Alarm> alarms_;
+};
+
+}  // namespace hexmpc::sim
