@@ -127,34 +127,43 @@ def test_one_controller_in_two_threads_is_refused_not_a_crash():
     assert "ok" in outcomes
 
 
-def test_a_python_loop_with_the_detector_reproduces_hexmpc_run():
+@pytest.mark.parametrize("delay", [0.0, 0.01])
+def test_a_python_loop_with_the_detector_reproduces_hexmpc_run(delay):
     """Issue 27: the detector is fed step by step (Plant.accelerometer into Controller.update) and
-    reconfigures as `hexmpc run` does: the same isolation, the same trace to 1e-12."""
+    reconfigures as `hexmpc run` does: the same isolation, the same trace and detector statistic
+    to 1e-12. With a sensor delay the accelerometer reads its t = 0 value until its first delayed
+    sample: the rotors spun up to the first command in both (the Plant read them stopped before,
+    a statistic of 13.9 against the run's 0.57 in the first 10 ms)."""
     scenario = config("detection/fto.json")
-    sets = {"/simulation/duration": 5.6}
+    sets = {"/simulation/duration": 5.6, "/sensors/delay": delay}
     reference = hexmpc.run(scenario, set=sets)
     plant = hexmpc.Plant(scenario, set=sets)
     ctrl = hexmpc.Controller(scenario, set=sets)
     with pytest.raises(ValueError, match="specific_force=plant.accelerometer"):
         ctrl.reset(plant.t, plant.state)
-    states = []
+    states, statistic = [], []
     u = ctrl.reset(plant.t, plant.measure(), specific_force=plant.accelerometer)
     while True:
         states.append(plant.state)
+        statistic.append(ctrl.extras["det_statistic"])
         if plant.done:
             break
         plant.step(u)
         u = ctrl.update(plant.t, plant.measure(), specific_force=plant.accelerometer)
     isolations = ctrl.isolations
-    assert [i["stopped_rotors"] for i in isolations] == [[6]]
-    assert 5.0 < isolations[0]["t"] <= 5.05
     expected = reference.summary["detection"]["isolations"]
-    assert isolations[0]["t"] == pytest.approx(expected[0]["t"], abs=1e-12)
-    for key in ("residual_left", "runner_up_left", "ambiguous_for"):
-        assert isolations[0][key] == pytest.approx(expected[0][key], abs=1e-12), key
-    assert isolations[0]["runner_up_stopped_rotors"] == expected[0]["runner_up_stopped_rotors"]
+    if delay == 0.0:  # (with 10 ms the detector, which models no delay, isolates more: the run's too)
+        assert [i["stopped_rotors"] for i in isolations] == [[6]]
+    assert [i["stopped_rotors"] for i in isolations] == [i["stopped_rotors"] for i in expected]
+    assert 5.0 < isolations[0]["t"] <= 5.05
+    for got, want in zip(isolations, expected):
+        for key in ("t", "residual_left", "runner_up_left", "ambiguous_for"):
+            assert got[key] == pytest.approx(want[key], abs=1e-12), key
+        assert got["runner_up_stopped_rotors"] == want["runner_up_stopped_rotors"]
     tr = reference.trace
     np.testing.assert_allclose(np.array(states), np.column_stack([tr[c] for c in STATE]), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(np.array(statistic), tr["det_statistic"], rtol=0, atol=1e-12)
+    assert max(statistic[: int(0.02 / ctrl.dt)]) < 1.0  # no start-up residual
 
 
 def test_a_standalone_detector_isolates_as_the_controllers_own():

@@ -208,7 +208,7 @@ class Plant {
     k_ = 0;
     measured_ = false;
     applied_ = Thrusts::Zero();
-    true_specific_force_ = plant_->specific_force(Thrusts::Zero(), disturbances_->force());  // before t = 0
+    true_specific_force_ = Vec3::Zero();
     specific_force_ = Vec3::Zero();
     rotor_speeds_ = Thrusts::Zero();
     true_thrusts_ = Thrusts::Zero();
@@ -239,9 +239,12 @@ class Plant {
     }
     measured_ = true;
     const State& reading = sensors_->measure(t(), state_);
-    specific_force_ = sensors_->measure_specific_force(t(), true_specific_force_);
-    // As the closed loop: the ESC's first reading comes with the first set-points (in step()).
-    if (k_ > 0) rotor_speeds_ = sensors_->measure_rotor_speeds(t(), true_thrusts_);
+    // As the closed loop (sim/closed_loop.cpp): at t = 0 the accelerometer and the ESC read the
+    // rotors spun up to their first set-points, so their first readings come in step().
+    if (k_ > 0) {
+      specific_force_ = sensors_->measure_specific_force(t(), true_specific_force_);
+      rotor_speeds_ = sensors_->measure_rotor_speeds(t(), true_thrusts_);
+    }
     return reading;
   }
   /// The ESC telemetry's rotor speeds at this sample (after measure(); at t = 0 after step()),
@@ -250,7 +253,8 @@ class Plant {
     if (!vehicle_.loop.sensors.has_esc) return py::none();
     return py::cast(Thrusts(rotor_speeds_));
   }
-  /// The accelerometer's reading at this sample (after measure()), None without one.
+  /// The accelerometer's reading at this sample (after measure(); at t = 0 after step()), None
+  /// without one.
   py::object accelerometer() const {
     if (!vehicle_.loop.sensors.has_accelerometer) return py::none();
     return py::cast(Vec3(specific_force_));
@@ -268,14 +272,16 @@ class Plant {
       throw py::value_error(
           "Plant.step: call Plant.measure() first at every sample (the sensors keep a history)");
     }
-    if (!measured_) {  // ideal: the history all the same
-      sensors_->measure(t(), state_);
-      sensors_->measure_specific_force(t(), true_specific_force_);
-    }
+    if (!measured_) sensors_->measure(t(), state_);  // ideal: the history all the same
     applied_ = actuators_->apply(t(), command);
-    if (k_ == 0 && vehicle_.loop.sensors.has_esc)
-      rotor_speeds_ = sensors_->measure_rotor_speeds(t(), plant_->rotor_thrusts(applied_));
     if (vehicle_.plant.disturbance.active()) disturbances_->next();
+    if (k_ == 0) {  // the t = 0 readings of the accelerometer and the ESC, under the first set-points
+      if (vehicle_.loop.sensors.has_accelerometer)
+        specific_force_ =
+            sensors_->measure_specific_force(t(), plant_->specific_force(applied_, disturbances_->force()));
+      if (vehicle_.loop.sensors.has_esc)
+        rotor_speeds_ = sensors_->measure_rotor_speeds(t(), plant_->rotor_thrusts(applied_));
+    }
     try {
       py::gil_scoped_release release;
       plant_->advance(time(k_ + 1), applied_, disturbances_->force(), disturbances_->torque());
@@ -412,8 +418,9 @@ saturation, the sensors and the disturbances, one control sample at a time, as `
           "The last step's external torque (body frame) [N m]")
       .def_property_readonly(
           "accelerometer", &Plant::accelerometer,
-          "The accelerometer's reading of this sample's measure() [m/s^2, body axes], None "
-          "without /sensors/accelerometer")
+          "The accelerometer's reading of this sample's measure() [m/s^2, body axes] (at t = 0: after the "
+          "first step(), as the closed loop reads it with the first set-points), None without "
+          "/sensors/accelerometer")
       .def_property_readonly(
           "rotor_speeds", &Plant::rotor_speeds,
           "The ESC telemetry's six rotor speeds of this sample's measure() [rad/s] (at t = 0: after the "
