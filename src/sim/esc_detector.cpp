@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "model/errors.hpp"
@@ -33,6 +34,7 @@ EscDetector::EscDetector(const model::Airframe& model, const EscDetectorSettings
   validate(s_);
   isolations_.reserve(8);
   alarms_.reserve(256);
+  ratio_history_.assign(static_cast<std::size_t>(std::lround(kSettleSpan / dt)) + 1, Thrusts::Ones());
 }
 
 bool EscDetector::observe(const DetectorInput& in) {
@@ -58,6 +60,13 @@ bool EscDetector::observe(const DetectorInput& in) {
   filtered_measured_ += filter_step_ * (*in.rotor_speeds - filtered_measured_);
   commanded_ = true;
   residual_ = filtered_predicted_ - filtered_measured_;
+  // Each rotor's thrust ratio (measured / predicted), kept over kSettleSpan.
+  const Thrusts ratio = (filtered_measured_.cwiseMax(0.0).array() /
+                         filtered_predicted_.cwiseMax(std::numeric_limits<double>::min()).array())
+                            .square()
+                            .matrix();
+  const Thrusts ratio_then = ratio_history_[ratio_head_];  // about kSettleSpan ago (once filled)
+  const bool history_full = ratio_count_ == ratio_history_.size();
   const model::RotorFailure before = isolations_.empty() ? model::RotorFailure{} : isolations_.back().stopped;
   statistic_ = 0.0;
   for (int i = 0; i < kRotorCount; ++i)
@@ -66,6 +75,9 @@ bool EscDetector::observe(const DetectorInput& in) {
     max_statistic_ = statistic_;
     max_statistic_t_ = in.t;
   }
+  ratio_history_[ratio_head_] = ratio;
+  ratio_head_ = (ratio_head_ + 1) % ratio_history_.size();
+  ratio_count_ = std::min(ratio_count_ + 1, ratio_history_.size());
   if (statistic_ <= s_.threshold) {
     if (alarmed_) alarms_.back().cleared = true;
     alarmed_ = false;
@@ -79,7 +91,11 @@ bool EscDetector::observe(const DetectorInput& in) {
   if (in.t - alarm_t_ < s_.persistence - 1e-9) return false;
 
   // Every rotor over the threshold, each on its own speeds; stops beyond max_stopped are left
-  // out, the largest residuals first.
+  // out, the largest residuals first. With a modelled lag a stopping rotor's thrust decays over a
+  // few time constants: each rotor's efficiency is then the one its ratio is heading for, and
+  // while a loss has more than kSettleTolerance still to come the isolation waits, up to 3 time
+  // constants after the alarm (rotors stopping together are named in one isolation).
+  const bool may_wait = s_.rotor_time_constant > 0.0 && in.t - alarm_t_ < 3.0 * s_.rotor_time_constant - 1e-9;
   Isolation iso;
   iso.t = in.t;
   iso.statistic = statistic_;
@@ -96,6 +112,17 @@ bool EscDetector::observe(const DetectorInput& in) {
     const double predicted = filtered_predicted_[i];
     // Faster than its command: stuck at a thrust (a stop for the controller).
     double e = measured < predicted ? efficiency_[k] * std::pow(measured / predicted, 2) : 0.0;
+    if (s_.rotor_time_constant > 0.0 && e > 0.0) {
+      if (!history_full) return false;
+      // Through a first-order lag the ratio approaches its end value as r(t) = eta + c exp(-t / tau),
+      // so eta = r + tau dr/dt: the efficiency it is heading for, the rate over the kept span.
+      const double to_come = efficiency_[k] * s_.rotor_time_constant * (ratio[i] - ratio_then[i]) /
+                             (static_cast<double>(ratio_history_.size()) * dt_);
+      const double heading = std::clamp(e + to_come, 0.0, 1.0);
+      if (heading >= s_.stop_below && std::abs(to_come) > kSettleTolerance && may_wait)
+        return false;  // a loss still moving: the whole isolation waits (rotors stopping together)
+      e = heading;
+    }
     if (e < s_.stop_below) {
       if (room <= 0) continue;
       --room;

@@ -13,11 +13,16 @@
 // over the threshold then, each on its own reading: its efficiency is the ratio of the filtered
 // speeds squared, (omega_measured / omega_predicted)^2 times the efficiency before; below
 // `stop_below`, or a rotor faster than its command (stuck at a thrust: no input a controller can
-// use), it is a stop. The channel is per rotor, so the opposite pairs that the wrench cannot tell
+// use), it is a stop. With a modelled rotor lag tau the ratio r approaches its end value as
+// eta + c exp(-t / tau), so the efficiency is the one it is heading for, r + tau dr/dt (the rate
+// over the last 6 ms), and a loss is isolated once what is still to come is within 0.05 (or 3 tau
+// after the alarm): a rotor still spinning down is isolated once, as the stop it becomes, not
+// first as a loss. The channel is per rotor, so the opposite pairs that the wrench cannot tell
 // apart (sim/wrench_detector.hpp) are no ambiguity here; a rotor the controller holds near idle
 // still turns at sqrt(u_min / k_T) (111 rad/s at u_min = 0.1046 N), so its stop shows. A rotor
 // commanded to 0 N shows nothing, and loses nothing.
 #include <array>
+#include <vector>
 
 #include "model/airframe.hpp"
 #include "sim/failure_detector.hpp"
@@ -71,6 +76,12 @@ class EscDetector final : public FailureDetector {
   Thrusts filtered_predicted_ = Thrusts::Zero(), filtered_measured_ = Thrusts::Zero();  // speeds
   Thrusts residual_ = Thrusts::Zero();
   double statistic_ = 0.0;
+  // The thrust ratios of the last kSettleSpan (a ring, allocated once): a loss isolated under a
+  // modelled lag must have settled.
+  static constexpr double kSettleSpan = 0.005;      // [s]
+  static constexpr double kSettleTolerance = 0.05;  // of the efficiency still to come
+  std::vector<Thrusts> ratio_history_;
+  std::size_t ratio_head_ = 0, ratio_count_ = 0;
   bool alarmed_ = false;
   double alarm_t_ = 0.0;
   double max_statistic_ = 0.0, max_statistic_t_ = 0.0;

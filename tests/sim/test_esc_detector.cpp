@@ -237,6 +237,35 @@ TEST(EscDetector, APartialLossIsIsolatedWithItsEfficiency) {
   }
 }
 
+TEST(EscDetector, WithARotorLagAStopIsIsolatedOnceAsAStopAndALossOnceSettled) {
+  // The detector models a 30 ms rotor lag, the plant's is 20, 30 or 40 ms: a stopped rotor's
+  // speed decays over the lag, so at the end of the persistence its ratio is still about 0.6.
+  // The efficiency it is heading for (r + tau dr/dt) names the pair {1, 4} once, as stops, within
+  // 30 ms (18-22 ms), and a loss to 0.6 or 0.8 once, within 0.1, after it settles (55-86 ms).
+  EscFlight s = hover();
+  s.esc_noise = 5.0;
+  s.detector.rotor_time_constant = 0.03;
+  for (double lag : {0.02, 0.03, 0.04}) {
+    s.rotor_lag = lag;
+    for (double eta : {0.0, 0.6, 0.8}) {
+      const FailureKind kind = eta == 0.0 ? FailureKind::stop : FailureKind::efficiency;
+      const Flight f = fly({{0.2, {1, 4}, kind, eta, 0.0}}, 0.5, s);
+      ASSERT_EQ(f.isolations.size(), 1u) << lag << " " << eta;
+      const Isolation& iso = f.isolations[0];
+      EXPECT_EQ(iso.stopped.working_count(), eta == 0.0 ? 4 : 6) << lag << " " << eta;
+      EXPECT_NEAR(iso.efficiency[0], eta, 0.1) << lag << " " << eta;
+      EXPECT_NEAR(iso.efficiency[3], eta, 0.1) << lag << " " << eta;
+      EXPECT_LE(iso.t - 0.2, eta == 0.0 ? 0.030 : 0.150) << lag << " " << eta;
+    }
+  }
+  // Without the lag in its model (the same plant, 30 ms) the stop is first isolated as a loss.
+  s.rotor_lag = 0.03;
+  s.detector.rotor_time_constant = 0.0;
+  const Flight f = fly({{0.2, {1, 4}, FailureKind::stop, 0.0, 0.0}}, 0.4, s);
+  ASSERT_GE(f.isolations.size(), 1u);
+  EXPECT_EQ(f.isolations[0].stopped.working_count(), 6);
+}
+
 TEST(EscDetector, ARotorStuckAboveItsCommandIsAStopAndAFourthStopIsNotIsolated) {
   EscFlight s = hover();
   Flight f = fly({{0.2, {2}, FailureKind::stuck, 0.0, 5.0}}, 0.3, s);
