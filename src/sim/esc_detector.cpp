@@ -58,11 +58,19 @@ bool EscDetector::observe(const DetectorInput& in) {
   if (!commanded_) filtered_predicted_ = filtered_measured_ = speed;
   filtered_predicted_ += filter_step_ * (speed - filtered_predicted_);
   filtered_measured_ += filter_step_ * (*in.rotor_speeds - filtered_measured_);
+  // A stopped rotor's speeds decay towards 0 without end; below 1e-9 rad/s they are 0 (else they
+  // become subnormal numbers after a few seconds, and every operation on them slow).
+  for (int i = 0; i < kRotorCount; ++i) {
+    if (std::abs(filtered_predicted_[i]) < 1e-9) filtered_predicted_[i] = 0.0;
+    if (std::abs(filtered_measured_[i]) < 1e-9) filtered_measured_[i] = 0.0;
+  }
   commanded_ = true;
   residual_ = filtered_predicted_ - filtered_measured_;
-  // Each rotor's thrust ratio (measured / predicted), kept over kSettleSpan.
+  // Each rotor's thrust ratio (measured / predicted, at most 4: a rotor predicted at rest),
+  // kept over kSettleSpan.
   const Thrusts ratio = (filtered_measured_.cwiseMax(0.0).array() /
                          filtered_predicted_.cwiseMax(std::numeric_limits<double>::min()).array())
+                            .min(2.0)
                             .square()
                             .matrix();
   const Thrusts ratio_then = ratio_history_[ratio_head_];  // about kSettleSpan ago (once filled)
