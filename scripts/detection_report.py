@@ -5,7 +5,8 @@
 
 RESULTS_DIR holds one directory per sweep of configs/sweeps/detection_*.json, each with the
 results.csv `hexmpc sweep` wrote: fto (a), hover_sets (b) and, if present,
-hover_sets_recommended (b with the recommended controller settings), partial (c), false_alarms (d),
+hover_sets_recommended (b with the recommended controller settings), the ESC detector's fto_esc,
+hover_sets_esc, hover_sets_esc_fto, partial_esc and false_alarms_esc, partial (c), false_alarms (d),
 threshold (e). A sweep that is missing or unfinished is reported as such (its run count).
 """
 import argparse
@@ -35,7 +36,7 @@ def fto_table(r):
            "diverged | altitude drop median / max [m] |", "|---|---|---|---|---|---|---|---|"]
     by = collections.defaultdict(list)
     for x in r:
-        by[x["scenario"]].append(x)
+        by[x.get("scenario", "fto")].append(x)  # one scenario: no scenario column
     for k in sorted(by):
         v = by[k]
         d = [float(x["detection_delay"]) for x in v if x["detection_delay"]]
@@ -49,6 +50,14 @@ def fto_table(r):
     return out
 
 
+def detected(by_detector):
+    """The run of the detector under test (wrench or esc) among a set's runs, beside the oracle's."""
+    for name in ("wrench", "esc"):
+        if name in by_detector:
+            return by_detector[name]
+    return None
+
+
 def sets_table(r):
     tab = collections.defaultdict(dict)
     for x in r:
@@ -59,7 +68,7 @@ def sets_table(r):
     agg = collections.defaultdict(collections.Counter)
     delays = collections.defaultdict(list)
     for (kind, n, _), d in tab.items():
-        w, o = d.get("wrench"), d.get("oracle")
+        w, o = detected(d), d.get("oracle")
         if not w or not o:
             continue
         c = agg[(kind, n)]
@@ -110,7 +119,7 @@ def class_table(r):
         tab[(x["failures"], rotors)][x["detector"]] = x
     agg = collections.defaultdict(collections.Counter)
     for (_, rotors), d in tab.items():
-        w, o = d.get("wrench"), d.get("oracle")
+        w, o = detected(d), d.get("oracle")
         if not w or not o:
             continue
         c = agg[case_of(rotors)]
@@ -159,9 +168,12 @@ def false_alarm_lines(r, total):
             st[-1], st[int(0.99 * (len(st) - 1))], statistics.median(st), 5.0 - st[-1], 5.0 / st[-1]),
         "",
         "The largest healthy statistic came from a run with mass x %.3f, inertia x %.3f, a %.1f ms rotor lag "
-        "and a start %.2f m from the reference." % (
+        "and a start %.2f m from the reference" % (
             float(worst["mass_scale"]), float(worst["inertia_scale"]), 1000 * float(worst["rotor_lag"]),
-            sum(float(worst["start/%d" % i]) ** 2 for i in range(3)) ** 0.5)]
+            sum(float(worst["start/%d" % i]) ** 2 for i in range(3)) ** 0.5)
+        + (" and the ESC's k_T x %.3f of the detector's" % (float(worst["esc_thrust_coefficient"]) / 8.54858e-06)
+           if "esc_thrust_coefficient" in worst else "")
+        + "."]
 
 
 def threshold_table(r):
@@ -226,6 +238,21 @@ def main():
     t, by = threshold_table(rows(d, "threshold"))
     print("\n## (e) Delay against threshold\n")
     print("\n".join(t))
+    if any(rows(d, n) for n in ("fto_esc", "hover_sets_esc", "hover_sets_esc_fto", "partial_esc", "false_alarms_esc")):
+        print("\n## The ESC detector\n")
+        print("### (a) The FTO with the ESC detector\n")
+        print("\n".join(fto_table(rows(d, "fto_esc"))))
+        for name, what in (("hover_sets_esc", "recommended controller settings"),
+                           ("hover_sets_esc_fto", "hover.json's FTO controller settings")):
+            if rows(d, name):
+                print("\n### (b) In-flight failures from hover, ESC detector, %s\n" % what)
+                print("\n".join(sets_table(rows(d, name))))
+                print("\nBy symmetry class:\n")
+                print("\n".join(class_table(rows(d, name))))
+        print("\n### (c) Partial losses, ESC detector\n")
+        print("\n".join(partial_table(rows(d, "partial_esc"))))
+        print("\n### (d) False alarms, ESC detector\n")
+        print("\n".join(false_alarm_lines(rows(d, "false_alarms_esc"), 1800)))
     if a.figure and by:
         fa = rows(d, "false_alarms")
         figure(by, a.figure, max(float(x["detection_max_statistic"]) for x in fa) if fa else None)

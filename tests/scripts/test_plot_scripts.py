@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Tests of scripts/plot_trace.py, plot_sweep.py and plot_bench.py on small generated inputs (and, given
+"""Tests of scripts/plot_trace.py, plot_sweep.py and plot_bench.py on small generated inputs, of the
+robustness and detection reports on the committed results (and, given
 a hexmpc binary, on a real 50 ms trace): each writes non-empty PNGs of the documented pixel size and
 PDFs with TrueType (not Type 3) fonts; diverged, NaN-holding and summary-less traces are handled.
 
@@ -265,6 +266,32 @@ def test_robustness(tmp):
     check("robustness_report: a missing README is an error", p.returncode != 0)
 
 
+def test_detection(tmp):
+    # The committed detection sweeps (results/detection): every table the report prints from them
+    # is the one results/detection/README.md shows, and the ESC (b) count agrees with the CSV.
+    d = os.path.join(src, "results", "detection")
+    if not os.path.isfile(os.path.join(d, "hover_sets_esc", "results.csv")):
+        return
+    p = run("detection_report.py", d)
+    check("detection_report: exit 0", p.returncode == 0, p.stderr)
+    readme = open(os.path.join(d, "README.md")).read()
+    tables, block = [], []
+    for line in p.stdout.splitlines() + [""]:
+        if line.startswith("|"):
+            block.append(line)
+        elif block:
+            tables.append("\n".join(block))
+            block = []
+    stale = [t.splitlines()[2] for t in tables if t not in readme]
+    check("detection_report: its %d tables are the README's" % len(tables), tables and not stale,
+          "not in the README: %s" % stale[:3])
+    with open(os.path.join(d, "hover_sets_esc", "results.csv"), newline="") as f:
+        rows = [r for r in csv.DictReader(f) if r["detector"] == "esc"]
+    right = sum(r["detection_correct"] == "true" for r in rows)
+    check("detection_report: the ESC detector's (b) isolations are the CSV's", right == 111 and len(rows) == 111,
+          "%d of %d" % (right, len(rows)))
+
+
 def main():
     tmp = tempfile.mkdtemp(prefix="hexmpc-plot-test.")
     try:
@@ -273,6 +300,7 @@ def main():
         test_sweep(tmp)
         test_bench(tmp)
         test_robustness(tmp)
+        test_detection(tmp)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     print("%d passed, %d failed" % (passed, failed))
