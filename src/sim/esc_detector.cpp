@@ -13,13 +13,7 @@ void validate(const EscDetectorSettings& s) {
   const auto positive = [](double v, const char* field, const char* what) {
     if (!(std::isfinite(v) && v > 0.0)) throw ParameterError(field, std::string("expected ") + what);
   };
-  positive(s.threshold, "/threshold", "a threshold > 0");
-  if (!(std::isfinite(s.persistence) && s.persistence >= 0.0))
-    throw ParameterError("/persistence", "expected a time >= 0 [s]");
-  if (!(std::isfinite(s.rotor_time_constant) && s.rotor_time_constant >= 0.0))
-    throw ParameterError("/rotor_time_constant", "expected a time constant >= 0 [s]");
-  if (!(s.stop_below >= 0.0 && s.stop_below < 1.0))
-    throw ParameterError("/stop_below", "expected an efficiency in [0, 1)");
+  validate_decision(s.threshold, s.persistence, s.rotor_time_constant, s.stop_below);
   positive(s.filter_gain, "/filter_gain", "a gain > 0 [1/s]");
   positive(s.speed_scale, "/speed_scale", "a scale > 0 [rad/s]");
   positive(s.thrust_coefficient, "/thrust_coefficient", "a thrust coefficient k_T > 0 [N/(rad/s)^2]");
@@ -29,11 +23,11 @@ EscDetector::EscDetector(const model::Airframe& model, const EscDetectorSettings
     : model_(model),
       s_(settings),
       dt_(dt),
-      lag_decay_(settings.rotor_time_constant > 0.0 ? std::exp(-dt / settings.rotor_time_constant) : 0.0),
-      filter_step_(1.0 - std::exp(-settings.filter_gain * dt)) {
+      filter_step_(1.0 - std::exp(-settings.filter_gain * dt)),
+      prediction_(model.u_min(), model.u_max(), settings.rotor_time_constant, dt),
+      watch_(settings.threshold, settings.persistence) {
   validate(s_);
   isolations_.reserve(8);
-  alarms_.reserve(256);
   ratio_history_.assign(static_cast<std::size_t>(std::lround(kSettleSpan / dt)) + 1, Thrusts::Ones());
 }
 
@@ -43,19 +37,12 @@ bool EscDetector::observe(const DetectorInput& in) {
     return false;
   }
   if (!in.rotor_speeds) throw std::invalid_argument("the ESC detector needs the rotor speeds (/sensors/esc)");
-  Thrusts set;
-  for (int i = 0; i < kRotorCount; ++i) {
-    set[i] = std::clamp((*in.command)[i], model_.u_min(), model_.u_max()) *
-             efficiency_[static_cast<std::size_t>(i)];
-  }
-  // Its lag starts spun up to the first command, as the plant's rotors do (sim/plant.hpp).
-  predicted_ = s_.rotor_time_constant > 0.0 && commanded_
-                   ? Thrusts(lag_decay_ * predicted_ + (1.0 - lag_decay_) * set)
-                   : set;
-  const Thrusts speed = (predicted_.cwiseMax(0.0) / s_.thrust_coefficient).cwiseSqrt();
+  const bool first = !prediction_.started();
+  const Thrusts speed =
+      (prediction_.advance(*in.command, efficiency_).cwiseMax(0.0) / s_.thrust_coefficient).cwiseSqrt();
   // Both filters start at the first prediction: a start from one noisy reading would be a
   // transient of the noise's full size (a rotor already failed shows within a few 1 / K).
-  if (!commanded_) filtered_predicted_ = filtered_measured_ = speed;
+  if (first) filtered_predicted_ = filtered_measured_ = speed;
   filtered_predicted_ += filter_step_ * (speed - filtered_predicted_);
   filtered_measured_ += filter_step_ * (*in.rotor_speeds - filtered_measured_);
   // A stopped rotor's speeds decay towards 0 without end; below 1e-9 rad/s they are 0 (else they
@@ -64,7 +51,6 @@ bool EscDetector::observe(const DetectorInput& in) {
     if (std::abs(filtered_predicted_[i]) < 1e-9) filtered_predicted_[i] = 0.0;
     if (std::abs(filtered_measured_[i]) < 1e-9) filtered_measured_[i] = 0.0;
   }
-  commanded_ = true;
   residual_ = filtered_predicted_ - filtered_measured_;
   // Each rotor's thrust ratio (measured / predicted, at most 4: a rotor predicted at rest),
   // kept over kSettleSpan.
@@ -79,31 +65,18 @@ bool EscDetector::observe(const DetectorInput& in) {
   statistic_ = 0.0;
   for (int i = 0; i < kRotorCount; ++i)
     if (before.is_working(i + 1)) statistic_ = std::max(statistic_, std::abs(residual_[i]) / s_.speed_scale);
-  if (statistic_ > max_statistic_) {
-    max_statistic_ = statistic_;
-    max_statistic_t_ = in.t;
-  }
   ratio_history_[ratio_head_] = ratio;
   ratio_head_ = (ratio_head_ + 1) % ratio_history_.size();
   ratio_count_ = std::min(ratio_count_ + 1, ratio_history_.size());
-  if (statistic_ <= s_.threshold) {
-    if (alarmed_) alarms_.back().cleared = true;
-    alarmed_ = false;
-    return false;
-  }
-  if (!alarmed_) {
-    alarmed_ = true;
-    alarm_t_ = in.t;
-    alarms_.push_back({in.t, statistic_, false});
-  }
-  if (in.t - alarm_t_ < s_.persistence - 1e-9) return false;
+  if (!watch_.persists(in.t, statistic_)) return false;
 
   // Every rotor over the threshold, each on its own speeds; stops beyond max_stopped are left
   // out, the largest residuals first. With a modelled lag a stopping rotor's thrust decays over a
   // few time constants: each rotor's efficiency is then the one its ratio is heading for, and
   // while a loss has more than kSettleTolerance still to come the isolation waits, up to 3 time
   // constants after the alarm (rotors stopping together are named in one isolation).
-  const bool may_wait = s_.rotor_time_constant > 0.0 && in.t - alarm_t_ < 3.0 * s_.rotor_time_constant - 1e-9;
+  const bool may_wait =
+      s_.rotor_time_constant > 0.0 && in.t - watch_.since() < 3.0 * s_.rotor_time_constant - 1e-9;
   Isolation iso;
   iso.t = in.t;
   iso.statistic = statistic_;
@@ -155,12 +128,12 @@ bool EscDetector::observe(const DetectorInput& in) {
   for (int i = 0; i < kRotorCount; ++i) {
     const auto k = static_cast<std::size_t>(i);
     if (iso.efficiency[k] == efficiency_[k]) continue;
-    predicted_[i] = efficiency_[k] > 0.0 ? predicted_[i] * iso.efficiency[k] / efficiency_[k] : 0.0;
+    prediction_.rescale(i, efficiency_[k], iso.efficiency[k]);
     filtered_predicted_[i] = filtered_measured_[i];
     efficiency_[k] = iso.efficiency[k];
   }
   isolations_.push_back(iso);
-  alarmed_ = false;
+  watch_.end();
   return true;
 }
 
@@ -174,7 +147,7 @@ TraceSchema EscDetector::columns() {
 void EscDetector::trace_values(RowCursor& out) const {
   out.put(statistic_);
   for (int i = 0; i < kRotorCount; ++i) out.put(residual_[i]);
-  out.put(alarmed_ ? 1.0 : 0.0);
+  out.put(watch_.alarmed() ? 1.0 : 0.0);
 }
 
 Report EscDetector::figures() const {
@@ -185,8 +158,8 @@ Report EscDetector::figures() const {
           {"filter_gain", "1/s", s_.filter_gain},
           {"speed_scale", "rad/s", s_.speed_scale},
           {"thrust_coefficient", "N s^2", s_.thrust_coefficient},
-          {"max_statistic", "", max_statistic_},
-          {"max_statistic_t", "s", max_statistic_t_}};
+          {"max_statistic", "", watch_.max_statistic()},
+          {"max_statistic_t", "s", watch_.max_statistic_t()}};
 }
 
 }  // namespace hexmpc::sim

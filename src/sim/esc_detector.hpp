@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "model/airframe.hpp"
+#include "sim/detection_parts.hpp"
 #include "sim/failure_detector.hpp"
 
 namespace hexmpc::sim {
@@ -56,7 +57,7 @@ class EscDetector final : public FailureDetector {
   /// Needs in.rotor_speeds (throws std::invalid_argument without them).
   bool observe(const DetectorInput& in) override;
   const std::vector<Isolation>& isolations() const override { return isolations_; }
-  const std::vector<Alarm>& alarms() const override { return alarms_; }
+  const std::vector<Alarm>& alarms() const override { return watch_.alarms(); }
   TraceSchema trace_columns() const override { return columns(); }
   static TraceSchema columns();
   void trace_values(RowCursor& out) const override;
@@ -69,10 +70,11 @@ class EscDetector final : public FailureDetector {
  private:
   model::Airframe model_;
   EscDetectorSettings s_;
-  double dt_, lag_decay_, filter_step_;
+  double dt_, filter_step_;
+  PredictedThrusts prediction_;  // thrusts over the sample that just ended (after the lag)
+  AlarmWatch watch_;
   std::array<double, kRotorCount> efficiency_{1, 1, 1, 1, 1, 1};
-  bool started_ = false, commanded_ = false;
-  Thrusts predicted_ = Thrusts::Zero();  // thrusts over the sample that just ended (after the lag)
+  bool started_ = false;
   Thrusts filtered_predicted_ = Thrusts::Zero(), filtered_measured_ = Thrusts::Zero();  // speeds
   Thrusts residual_ = Thrusts::Zero();
   double statistic_ = 0.0;
@@ -82,11 +84,7 @@ class EscDetector final : public FailureDetector {
   static constexpr double kSettleTolerance = 0.05;  // of the efficiency still to come
   std::vector<Thrusts> ratio_history_;
   std::size_t ratio_head_ = 0, ratio_count_ = 0;
-  bool alarmed_ = false;
-  double alarm_t_ = 0.0;
-  double max_statistic_ = 0.0, max_statistic_t_ = 0.0;
   std::vector<Isolation> isolations_;
-  std::vector<Alarm> alarms_;
 };
 
 }  // namespace hexmpc::sim

@@ -12,16 +12,10 @@ void validate(const WrenchDetectorSettings& s) {
   const auto positive = [](double v, const char* field, const char* what) {
     if (!(std::isfinite(v) && v > 0.0)) throw ParameterError(field, std::string("expected ") + what);
   };
-  positive(s.threshold, "/threshold", "a threshold > 0");
-  if (!(std::isfinite(s.persistence) && s.persistence >= 0.0))
-    throw ParameterError("/persistence", "expected a time >= 0 [s]");
+  validate_decision(s.threshold, s.persistence, s.rotor_time_constant, s.stop_below);
   positive(s.observer_gain, "/observer_gain", "a gain > 0 [1/s]");
   positive(s.thrust_scale, "/thrust_scale", "a scale > 0 [N]");
   positive(s.torque_scale, "/torque_scale", "a scale > 0 [N m]");
-  if (!(std::isfinite(s.rotor_time_constant) && s.rotor_time_constant >= 0.0))
-    throw ParameterError("/rotor_time_constant", "expected a time constant >= 0 [s]");
-  if (!(s.stop_below >= 0.0 && s.stop_below < 1.0))
-    throw ParameterError("/stop_below", "expected an efficiency in [0, 1)");
   if (!(std::isfinite(s.misfit_floor) && s.misfit_floor >= 0.0))
     throw ParameterError("/misfit_floor", "expected a misfit >= 0");
   if (!(std::isfinite(s.hypothesis_margin) && s.hypothesis_margin >= 1.0))
@@ -37,12 +31,12 @@ WrenchDetector::WrenchDetector(const model::Airframe& model, const WrenchDetecto
     : model_(model),
       s_(settings),
       dt_(dt),
-      lag_decay_(settings.rotor_time_constant > 0.0 ? std::exp(-dt / settings.rotor_time_constant) : 0.0) {
+      prediction_(model.u_min(), model.u_max(), settings.rotor_time_constant, dt),
+      watch_(settings.threshold, settings.persistence) {
   validate(s_);
   effectiveness_.row(0).setOnes();
   effectiveness_.bottomRows<3>() = model.thrust_to_torque();
   isolations_.reserve(8);
-  alarms_.reserve(256);
 }
 
 void WrenchDetector::restart(const Vec3& w) {
@@ -51,7 +45,7 @@ void WrenchDetector::restart(const Vec3& w) {
   r_torque_.setZero();
   r_thrust_ = 0.0;
   statistic_ = 0.0;
-  alarmed_ = false;
+  watch_.end();
   ambiguous_since_ = -1.0;
 }
 
@@ -64,46 +58,25 @@ bool WrenchDetector::observe(const DetectorInput& in) {
     return false;
   }
   // The thrusts the model predicts over the sample that just ended.
-  Thrusts set;
-  for (int i = 0; i < kRotorCount; ++i) {
-    set[i] = std::clamp((*in.command)[i], model_.u_min(), model_.u_max()) *
-             efficiency_[static_cast<std::size_t>(i)];
-  }
-  // Its lag starts spun up to the first command, as the plant's rotors do (sim/plant.hpp).
-  predicted_ = s_.rotor_time_constant > 0.0 && commanded_
-                   ? Thrusts(lag_decay_ * predicted_ + (1.0 - lag_decay_) * set)
-                   : set;
-  commanded_ = true;
+  const Thrusts& predicted = prediction_.advance(*in.command, efficiency_);
   const double K = s_.observer_gain;
   // (6): J w_dot = T u - w x J w - D w; the momentum observer integrates it with the residual.
   const Mat3& J = model_.inertia();
   const Vec3 Jw = J * w_previous_;
-  integral_ += dt_ * (model_.thrust_to_torque() * predicted_ - w_previous_.cross(Jw) -
+  integral_ += dt_ * (model_.thrust_to_torque() * predicted - w_previous_.cross(Jw) -
                       model_.drag() * w_previous_ + r_torque_);
   r_torque_ = K * (J * w - momentum_start_ - integral_);
   // (8): m a_z = sum(T) along body z, read by the accelerometer; a first-order filter of gain K.
   const double thrust_measured = model_.mass() * (*in.specific_force)[2];
-  r_thrust_ += (1.0 - std::exp(-K * dt_)) * (thrust_measured - predicted_.sum() - r_thrust_);
+  r_thrust_ += (1.0 - std::exp(-K * dt_)) * (thrust_measured - predicted.sum() - r_thrust_);
   w_previous_ = w;
 
   statistic_ =
       std::sqrt(std::pow(r_thrust_ / s_.thrust_scale, 2) + (r_torque_ / s_.torque_scale).squaredNorm());
-  if (statistic_ > max_statistic_) {
-    max_statistic_ = statistic_;
-    max_statistic_t_ = in.t;
-  }
-  if (statistic_ <= s_.threshold) {
-    if (alarmed_) alarms_.back().cleared = true;
-    alarmed_ = false;
-    ambiguous_since_ = -1.0;
+  if (!watch_.persists(in.t, statistic_)) {
+    if (!watch_.alarmed()) ambiguous_since_ = -1.0;  // the statistic fell back
     return false;
   }
-  if (!alarmed_) {
-    alarmed_ = true;
-    alarm_t_ = in.t;
-    alarms_.push_back({in.t, statistic_, false});
-  }
-  if (in.t - alarm_t_ < s_.persistence - 1e-9) return false;
   const model::RotorFailure before = isolations_.empty() ? model::RotorFailure{} : isolations_.back().stopped;
   const int room = s_.max_stopped - (kRotorCount - before.working_count());
   if (room <= 0 && guessed_ == 0u) return false;  // nothing more it may isolate
@@ -168,7 +141,7 @@ bool WrenchDetector::observe(const DetectorInput& in) {
 void WrenchDetector::accept(const Isolation& iso, const Vec3& w) {
   for (int i = 0; i < kRotorCount; ++i) {  // its lag state too: the isolated rotor has been losing thrust
     const auto k = static_cast<std::size_t>(i);
-    predicted_[i] = efficiency_[k] > 0.0 ? predicted_[i] * iso.efficiency[k] / efficiency_[k] : 0.0;
+    prediction_.rescale(i, efficiency_[k], iso.efficiency[k]);
   }
   for (int i = 0; i < kRotorCount; ++i)
     efficiency_[static_cast<std::size_t>(i)] = iso.efficiency[static_cast<std::size_t>(i)];
@@ -185,7 +158,7 @@ double WrenchDetector::fit(unsigned mask, std::array<double, kRotorCount>& delta
   int n = 0;
   for (int i = 0; i < kRotorCount && n < 3; ++i) {
     if (!(mask & (1u << i))) continue;
-    Eigen::Vector4d col = effectiveness_.col(i) * predicted_[i];  // the loss is a fraction of it
+    Eigen::Vector4d col = effectiveness_.col(i) * prediction_.thrusts()[i];  // the loss is a fraction of it
     col[0] /= s_.thrust_scale;
     col.tail<3>() /= s_.torque_scale;
     A.col(n) = col;
@@ -239,7 +212,7 @@ void WrenchDetector::rank(const model::RotorFailure& before, int room, Ranking& 
     if (static_cast<int>(size) > room || size > 3) continue;
     bool usable = true;
     for (int i = 0; i < kRotorCount; ++i)
-      if ((mask & (1u << i)) && (before.is_stopped(i + 1) || predicted_[i] <= 0.0)) usable = false;
+      if ((mask & (1u << i)) && (before.is_stopped(i + 1) || prediction_.thrusts()[i] <= 0.0)) usable = false;
     if (!usable) continue;
     std::array<double, kRotorCount> delta{};
     const double m = fit(mask, delta);
@@ -308,7 +281,7 @@ void WrenchDetector::trace_values(RowCursor& out) const {
   out.put(statistic_);
   out.put(r_thrust_);
   for (int i = 0; i < 3; ++i) out.put(r_torque_[i]);
-  out.put(alarmed_ ? 1.0 : 0.0);
+  out.put(watch_.alarmed() ? 1.0 : 0.0);
 }
 
 Report WrenchDetector::figures() const {
@@ -323,8 +296,8 @@ Report WrenchDetector::figures() const {
           {"hypothesis_margin", "", s_.hypothesis_margin},
           {"ambiguity_gap", "", s_.ambiguity_gap},
           {"ambiguity_wait", "s", s_.ambiguity_wait},
-          {"max_statistic", "", max_statistic_},
-          {"max_statistic_t", "s", max_statistic_t_}};
+          {"max_statistic", "", watch_.max_statistic()},
+          {"max_statistic_t", "s", watch_.max_statistic_t()}};
 }
 
 }  // namespace hexmpc::sim

@@ -35,6 +35,7 @@
 #include <cstdint>
 
 #include "model/airframe.hpp"
+#include "sim/detection_parts.hpp"
 #include "sim/failure_detector.hpp"
 
 namespace hexmpc::sim {
@@ -68,7 +69,7 @@ class WrenchDetector final : public FailureDetector {
   std::string name() const override { return "wrench"; }
   bool observe(const DetectorInput& in) override;
   const std::vector<Isolation>& isolations() const override { return isolations_; }
-  const std::vector<Alarm>& alarms() const override { return alarms_; }
+  const std::vector<Alarm>& alarms() const override { return watch_.alarms(); }
   TraceSchema trace_columns() const override { return columns(); }
   static TraceSchema columns();
   void trace_values(RowCursor& out) const override;
@@ -102,16 +103,15 @@ class WrenchDetector final : public FailureDetector {
 
   model::Airframe model_;
   WrenchDetectorSettings s_;
-  double dt_, lag_decay_;
+  double dt_;
+  PredictedThrusts prediction_;  // over the sample that just ended (after the lag)
+  AlarmWatch watch_;
   Eigen::Matrix<double, 4, kRotorCount> effectiveness_;  // [1 ... 1; T of (3)]: thrust and torque per thrust
   std::array<double, kRotorCount> efficiency_{1, 1, 1, 1, 1, 1};
-  bool started_ = false, commanded_ = false;
-  Thrusts predicted_ = Thrusts::Zero();  // over the sample that just ended (after the lag)
+  bool started_ = false;
   Vec3 momentum_start_ = Vec3::Zero(), integral_ = Vec3::Zero(), w_previous_ = Vec3::Zero();
   Vec3 r_torque_ = Vec3::Zero();
   double r_thrust_ = 0.0, statistic_ = 0.0;
-  bool alarmed_ = false;
-  double alarm_t_ = 0.0;
   double ambiguous_since_ = -1.0;  // < 0: not waiting on an ambiguity
   double next_rank_t_ = 0.0;       // while waiting, the next sample that ranks the sets again
   // The last isolation, when it was a guess (it waited out ambiguity_wait): the rotors it added and
@@ -119,9 +119,7 @@ class WrenchDetector final : public FailureDetector {
   unsigned guessed_ = 0u;
   model::RotorFailure before_guess_;
   static constexpr double kAmbiguityRecheck = 0.005;  // [s]
-  double max_statistic_ = 0.0, max_statistic_t_ = 0.0;
   std::vector<Isolation> isolations_;
-  std::vector<Alarm> alarms_;
 };
 
 }  // namespace hexmpc::sim
