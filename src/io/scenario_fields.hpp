@@ -283,6 +283,10 @@ inline const std::array kEscDetector{
         "thrust_coefficient", Range::positive, 0, 0,
         "esc only: the detector's own k_T [N/(rad/s)^2] (T = k_T omega^2) that turns a command into a "
         "speed; default the AscTec Firefly's, 8.54858e-06 (RotorS firefly.xacro)"),
+    field<&sim::EscDetectorSettings::lag_uncertainty>(
+        "lag_uncertainty", Range::non_negative, 0, 0,
+        "esc only, with rotor_time_constant > 0: the true lag is taken to lie within rotor_time_constant x "
+        "(1 +- this), in [0, 1); a speed between the three lags' predictions leaves no residual"),
 };
 /// The keys the ESC detector shares with the wrench detector, with the same meaning and defaults
 /// (configs/README.md documents them once, as the wrench detector's).

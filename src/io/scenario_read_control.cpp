@@ -207,7 +207,7 @@ void read_detector(const json& section, const std::string& file, Scenario& s) {
   if (d.type == DetectorType::esc && !s.simulation.sensors.has_esc) {
     throw InputError(file, "/detector",
                      "the ESC detector compares each rotor's speed with its command: it needs "
-                     "/sensors/esc (e.g. {\"rate\": 500})");
+                     "/sensors/esc (e.g. {\"rate\": 0}: a reading at every control sample, as it needs)");
   }
   if (d.type == DetectorType::wrench && !s.simulation.sensors.has_accelerometer) {
     throw InputError(file, "/detector",

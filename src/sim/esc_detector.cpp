@@ -17,6 +17,8 @@ void validate(const EscDetectorSettings& s) {
   positive(s.filter_gain, "/filter_gain", "a gain > 0 [1/s]");
   positive(s.speed_scale, "/speed_scale", "a scale > 0 [rad/s]");
   positive(s.thrust_coefficient, "/thrust_coefficient", "a thrust coefficient k_T > 0 [N/(rad/s)^2]");
+  if (!(s.lag_uncertainty >= 0.0 && s.lag_uncertainty < 1.0))
+    throw ParameterError("/lag_uncertainty", "expected a fraction in [0, 1)");
 }
 
 EscDetector::EscDetector(const model::Airframe& model, const EscDetectorSettings& settings, double dt)
@@ -25,10 +27,17 @@ EscDetector::EscDetector(const model::Airframe& model, const EscDetectorSettings
       dt_(dt),
       filter_step_(1.0 - std::exp(-settings.filter_gain * dt)),
       prediction_(model.u_min(), model.u_max(), settings.rotor_time_constant, dt),
+      fast_(model.u_min(), model.u_max(), settings.rotor_time_constant * (1.0 - settings.lag_uncertainty),
+            dt),
+      slow_(model.u_min(), model.u_max(), settings.rotor_time_constant * (1.0 + settings.lag_uncertainty),
+            dt),
+      banded_(settings.rotor_time_constant > 0.0 && settings.lag_uncertainty > 0.0),
       watch_(settings.threshold, settings.persistence) {
   validate(s_);
   isolations_.reserve(8);
   ratio_history_.assign(static_cast<std::size_t>(std::lround(kSettleSpan / dt)) + 1, Thrusts::Ones());
+  const double span = static_cast<double>(ratio_history_.size()) * dt;  // 6 ms at dt = 1 ms
+  if (s_.rotor_time_constant > 0.0) settle_factor_ = 1.0 / std::expm1(span / s_.rotor_time_constant);
 }
 
 bool EscDetector::observe(const DetectorInput& in) {
@@ -38,20 +47,37 @@ bool EscDetector::observe(const DetectorInput& in) {
   }
   if (!in.rotor_speeds) throw std::invalid_argument("the ESC detector needs the rotor speeds (/sensors/esc)");
   const bool first = !prediction_.started();
-  const Thrusts speed =
-      (prediction_.advance(*in.command, efficiency_).cwiseMax(0.0) / s_.thrust_coefficient).cwiseSqrt();
+  const auto speed_of = [&](const Thrusts& thrust) -> Thrusts {
+    return (thrust.cwiseMax(0.0) / s_.thrust_coefficient).cwiseSqrt();
+  };
+  const Thrusts speed = speed_of(prediction_.advance(*in.command, efficiency_));
   // Both filters start at the first prediction: a start from one noisy reading would be a
   // transient of the noise's full size (a rotor already failed shows within a few 1 / K).
-  if (first) filtered_predicted_ = filtered_measured_ = speed;
+  if (first) filtered_predicted_ = filtered_measured_ = filtered_fast_ = filtered_slow_ = speed;
   filtered_predicted_ += filter_step_ * (speed - filtered_predicted_);
   filtered_measured_ += filter_step_ * (*in.rotor_speeds - filtered_measured_);
+  if (banded_) {  // the same command through the shortest and the longest lag it allows
+    filtered_fast_ += filter_step_ * (speed_of(fast_.advance(*in.command, efficiency_)) - filtered_fast_);
+    filtered_slow_ += filter_step_ * (speed_of(slow_.advance(*in.command, efficiency_)) - filtered_slow_);
+  }
   // A stopped rotor's speeds decay towards 0 without end; below 1e-9 rad/s they are 0 (else they
   // become subnormal numbers after a few seconds, and every operation on them slow).
   for (int i = 0; i < kRotorCount; ++i) {
     if (std::abs(filtered_predicted_[i]) < 1e-9) filtered_predicted_[i] = 0.0;
     if (std::abs(filtered_measured_[i]) < 1e-9) filtered_measured_[i] = 0.0;
   }
-  residual_ = filtered_predicted_ - filtered_measured_;
+  // The residual: how far the measured speed lies outside the predictions (positive: slower). The
+  // nominal prediction is one of them, so the band only ever lowers the statistic.
+  if (banded_) {
+    for (int i = 0; i < kRotorCount; ++i) {
+      const double lo = std::min({filtered_predicted_[i], filtered_fast_[i], filtered_slow_[i]});
+      const double hi = std::max({filtered_predicted_[i], filtered_fast_[i], filtered_slow_[i]});
+      const double m = filtered_measured_[i];
+      residual_[i] = m < lo ? lo - m : m > hi ? hi - m : 0.0;
+    }
+  } else {
+    residual_ = filtered_predicted_ - filtered_measured_;
+  }
   // Each rotor's thrust ratio (measured / predicted, at most 4: a rotor predicted at rest),
   // kept over kSettleSpan.
   const Thrusts ratio = (filtered_measured_.cwiseMax(0.0).array() /
@@ -91,20 +117,23 @@ bool EscDetector::observe(const DetectorInput& in) {
     if (before.is_stopped(i + 1) || std::abs(residual_[i]) / s_.speed_scale <= s_.threshold) continue;
     const double measured = std::max(filtered_measured_[i], 0.0);
     const double predicted = filtered_predicted_[i];
-    // Faster than its command: stuck at a thrust (a stop for the controller).
-    double e = measured < predicted ? efficiency_[k] * std::pow(measured / predicted, 2) : 0.0;
-    if (s_.rotor_time_constant > 0.0 && e > 0.0) {
+    // Its thrust against a healthy rotor's: above 1 it turns faster than any working rotor under
+    // its command, stuck at a thrust (a stop for the controller); a loss isolated before that now
+    // reads faster than its prediction is revised upwards.
+    double e = predicted > 0.0 ? efficiency_[k] * std::pow(measured / predicted, 2) : 0.0;
+    if (e > 1.0) e = 0.0;
+    if (s_.rotor_time_constant > 0.0 && e > 0.0 && e < efficiency_[k]) {
       if (!history_full) return false;
-      // Through a first-order lag the ratio approaches its end value as r(t) = eta + c exp(-t / tau),
-      // so eta = r + tau dr/dt: the efficiency it is heading for, the rate over the kept span.
-      const double to_come = efficiency_[k] * s_.rotor_time_constant * (ratio[i] - ratio_then[i]) /
-                             (static_cast<double>(ratio_history_.size()) * dt_);
-      const double heading = std::clamp(e + to_come, 0.0, 1.0);
+      // Through a first-order lag the ratio approaches its end value as r(t) = eta + c exp(-t / tau):
+      // over the kept span h, eta - r = (r - r_then) / (exp(h / tau) - 1), the part still to come.
+      const double to_come = efficiency_[k] * (ratio[i] - ratio_then[i]) * settle_factor_;
+      const double heading = std::clamp(e + to_come, 0.0, efficiency_[k]);
       if (heading >= s_.stop_below && std::abs(to_come) > kSettleTolerance && may_wait)
         return false;  // a loss still moving: the whole isolation waits (rotors stopping together)
       e = heading;
     }
-    if (e < s_.stop_below) {
+    if (e == efficiency_[k]) continue;  // nothing to change
+    if (e < s_.stop_below || e <= 0.0) {
       if (room <= 0) continue;
       --room;
       e = 0.0;
@@ -129,7 +158,10 @@ bool EscDetector::observe(const DetectorInput& in) {
     const auto k = static_cast<std::size_t>(i);
     if (iso.efficiency[k] == efficiency_[k]) continue;
     prediction_.rescale(i, efficiency_[k], iso.efficiency[k]);
-    filtered_predicted_[i] = filtered_measured_[i];
+    fast_.rescale(i, efficiency_[k], iso.efficiency[k]);
+    slow_.rescale(i, efficiency_[k], iso.efficiency[k]);
+    filtered_predicted_[i] = filtered_fast_[i] = filtered_slow_[i] = filtered_measured_[i];
+    for (auto& r : ratio_history_) r[i] = 1.0;  // its ratio restarts at the reading
     efficiency_[k] = iso.efficiency[k];
   }
   isolations_.push_back(iso);
@@ -158,6 +190,7 @@ Report EscDetector::figures() const {
           {"filter_gain", "1/s", s_.filter_gain},
           {"speed_scale", "rad/s", s_.speed_scale},
           {"thrust_coefficient", "N s^2", s_.thrust_coefficient},
+          {"lag_uncertainty", "", s_.lag_uncertainty},
           {"max_statistic", "", watch_.max_statistic()},
           {"max_statistic_t", "s", watch_.max_statistic_t()}};
 }

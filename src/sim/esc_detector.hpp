@@ -43,7 +43,11 @@ struct EscDetectorSettings {
   double filter_gain = 200.0;        // K [1/s] of the speeds' first-order filter
   double speed_scale = 10.0;         // [rad/s] what one unit of g is in speed
   double thrust_coefficient = kFireflyThrustCoefficient;  // the detector's k_T [N/(rad/s)^2]
-  int max_stopped = 3;                                    // stopped rotors in all, at most
+  /// With a modelled lag: the true lag is taken to lie within rotor_time_constant x (1 +- this),
+  /// and a speed between the predictions of the three lags leaves no residual (a manoeuvre's
+  /// command steps through a lag 10 ms off gave residuals over the threshold).
+  double lag_uncertainty = 0.4;
+  int max_stopped = 3;  // stopped rotors in all, at most
 };
 
 /// Throws ParameterError naming the field (relative to /detector) when a setting is out of range.
@@ -71,15 +75,19 @@ class EscDetector final : public FailureDetector {
   model::Airframe model_;
   EscDetectorSettings s_;
   double dt_, filter_step_;
-  PredictedThrusts prediction_;  // thrusts over the sample that just ended (after the lag)
+  PredictedThrusts prediction_;   // thrusts over the sample that just ended (after the lag)
+  PredictedThrusts fast_, slow_;  // through the shortest and the longest lag of lag_uncertainty
+  bool banded_;                   // a lag is modelled, with an uncertainty
   AlarmWatch watch_;
   std::array<double, kRotorCount> efficiency_{1, 1, 1, 1, 1, 1};
   bool started_ = false;
   Thrusts filtered_predicted_ = Thrusts::Zero(), filtered_measured_ = Thrusts::Zero();  // speeds
+  Thrusts filtered_fast_ = Thrusts::Zero(), filtered_slow_ = Thrusts::Zero();
+  double settle_factor_ = 0.0;  // 1 / (exp(h / tau) - 1), h the ratio ring's span
   Thrusts residual_ = Thrusts::Zero();
   double statistic_ = 0.0;
-  // The thrust ratios of the last kSettleSpan (a ring, allocated once): a loss isolated under a
-  // modelled lag must have settled.
+  // The thrust ratios of the last round(kSettleSpan / dt) + 1 samples (a ring, allocated once; 6
+  // ms at dt = 1 ms): a loss isolated under a modelled lag must have settled.
   static constexpr double kSettleSpan = 0.005;      // [s]
   static constexpr double kSettleTolerance = 0.05;  // of the efficiency still to come
   std::vector<Thrusts> ratio_history_;

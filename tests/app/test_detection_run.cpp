@@ -60,5 +60,49 @@ TEST(DetectionRun, ASecondFailureReconfiguresAgain) {
   EXPECT_EQ(s.at("controller").at("phases").size(), 3u);
 }
 
+TEST(DetectionRun, TheEscDetectorIsolatesOneStopOnceWhateverTheRotorLagWithinItsBand) {
+  // Hover, the ESC detector modelling a 30 ms rotor lag, the vehicle's 20 or 40 ms. After the
+  // isolation the reconfigured controller steps the opposite rotor's command from about 2.7 N to
+  // u_min; through a lag 10 ms off that left a speed residual over the threshold for more than
+  // 10 ms, and a working rotor was isolated (rotor 6 at 2 s: [6] then [3, 6] at 40 ms, a wrong
+  // second [6] at 20 ms). The band of lags 30 ms x (1 +- 0.4) leaves one isolation, correct.
+  const auto run = [](int rotor, double lag, double uncertainty) {
+    const auto out = scratch_dir() / ("esc_" + std::to_string(rotor) + "_" + std::to_string(lag));
+    const CliResult r = run_cli({"run",
+                                 source_path("configs/detection/hover.json").string(),
+                                 "--out",
+                                 out.string(),
+                                 "--no-trace",
+                                 "--set",
+                                 "/detector/type=esc",
+                                 "--set",
+                                 "/sensors/esc={\"rate\": 0, \"noise_std\": 5}",
+                                 "--set",
+                                 "/failures=[{\"time\": 2.0, \"rotors\": [" + std::to_string(rotor) + "]}]",
+                                 "--set",
+                                 "/plant/rotor_time_constant=" + std::to_string(lag),
+                                 "--set",
+                                 "/detector/rotor_time_constant=0.03",
+                                 "--set",
+                                 "/detector/lag_uncertainty=" + std::to_string(uncertainty),
+                                 "--set",
+                                 "/simulation/duration=4",
+                                 "--set",
+                                 "/simulation/recovery/window=1"});
+    EXPECT_EQ(r.code == 0 || r.code == 3, true) << r.err;
+    return io::parse_json_strict(read_file(out / "summary.json"), "summary.json").at("detection");
+  };
+  for (int rotor : {6, 2}) {
+    for (double lag : {0.02, 0.04}) {
+      const auto d = run(rotor, lag, 0.4);
+      ASSERT_EQ(d.at("isolations").size(), 1u) << rotor << " " << lag << ": " << d.at("isolations").dump();
+      EXPECT_EQ(d.at("isolations")[0].at("stopped_rotors"), nlohmann::json::array({rotor}));
+      EXPECT_TRUE(d.at("all_correct").get<bool>());
+      EXPECT_LE(d.at("first_delay").get<double>(), 0.030);
+    }
+  }
+  EXPECT_GT(run(6, 0.04, 0.0).at("isolations").size(), 1u);  // no band: the second, wrong isolation
+}
+
 }  // namespace
 }  // namespace hexmpc::test

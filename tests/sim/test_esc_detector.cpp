@@ -275,6 +275,11 @@ TEST(EscDetector, ARotorStuckAboveItsCommandIsAStopAndAFourthStopIsNotIsolated) 
   f = fly({{0.2, {1, 2, 3, 4}, FailureKind::stop, 0.0, 0.0}}, 0.3, s);
   ASSERT_EQ(f.isolations.size(), 1u);
   EXPECT_EQ(f.isolations[0].stopped.working_count(), 3);
+  // So with stop_below 0 (a stuck rotor's efficiency 0 is no less than it): four stuck, three named.
+  s.detector.stop_below = 0.0;
+  f = fly({{0.2, {1, 2, 3, 4}, FailureKind::stuck, 0.0, 5.0}}, 0.3, s);
+  ASSERT_EQ(f.isolations.size(), 1u);
+  EXPECT_EQ(f.isolations[0].stopped.working_count(), 3);
 }
 
 TEST(EscDetector, SettingsOutOfRangeNameTheirField) {
@@ -302,6 +307,9 @@ TEST(EscDetector, SettingsOutOfRangeNameTheirField) {
   s = {};
   s.filter_gain = NAN;
   EXPECT_EQ(field_of(s), "/filter_gain");
+  s = {};
+  s.lag_uncertainty = 1.0;
+  EXPECT_EQ(field_of(s), "/lag_uncertainty");
 }
 
 }  // namespace
