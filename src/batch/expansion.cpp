@@ -42,6 +42,18 @@ std::string cell(const json& v) {
   return v.dump();
 }
 
+// Whether a token of the pointer after position `from` is an array index (digits or "-").
+bool has_index(const std::string& pointer, std::size_t from = 0) {
+  for (std::size_t at = from; at < pointer.size();) {
+    const std::size_t next = std::min(pointer.find('/', at + 1), pointer.size());
+    const std::string token = pointer.substr(at + 1, next - at - 1);
+    if (token == "-" || (!token.empty() && token.find_first_not_of("0123456789") == std::string::npos))
+      return true;
+    at = next;
+  }
+  return false;
+}
+
 // An array that the document leaves to its default and the pointer goes into (e.g.
 // /cost/state_weights of /cost/state_weights/10 when the file gives no state_weights) is first
 // copied from the resolved scenario, so single weights are addressable whatever the base spells out.
@@ -56,15 +68,7 @@ void fill_default_array(json& doc, const std::string& pointer, const ScenarioSou
   std::string lacking = part;  // the shortest part the document lacks
   while (lacking.rfind('/') > 0 && !io::value_at(doc, lacking.substr(0, lacking.rfind('/')), src.file))
     lacking = lacking.substr(0, lacking.rfind('/'));
-  bool indexed = false;
-  for (std::size_t at = lacking.size(); at < pointer.size();) {
-    const std::size_t next = std::min(pointer.find('/', at + 1), pointer.size());
-    const std::string token = pointer.substr(at + 1, next - at - 1);
-    if (token == "-" || (!token.empty() && token.find_first_not_of("0123456789") == std::string::npos))
-      indexed = true;
-    at = next;
-  }
-  if (!indexed) return;
+  if (!has_index(pointer, lacking.size())) return;
   const json resolved = io::parse_scenario(doc, src.file, src.base_dir).resolved;
   for (; !part.empty() && !io::value_at(doc, part, src.file); part = part.substr(0, part.rfind('/'))) {
     if (const json* r = io::value_at(resolved, part, src.file)) {
@@ -163,7 +167,12 @@ void apply_point(RunSpec& run, std::string& where, const SweepSpec& spec, const 
     run.doc["failure"] = {{"case", pt.paper_case}};
     run.parameters.push_back(std::to_string(pt.paper_case));
   }
-  for (const auto& [ptr, value] : spec.set) set_value(run.doc, ptr, value, pt.src);
+  // Pointers with an index last: filling a default array parses the document, which should then
+  // hold every other value (a prefix is never indexed where its extension is not, so each pointer
+  // keeps its order relative to the ones it overlaps).
+  for (const bool indexed : {false, true})
+    for (const auto& [ptr, value] : spec.set)
+      if (has_index(ptr) == indexed) set_value(run.doc, ptr, value, pt.src);
   apply_grid_point(run, where, spec, pt);
   apply_random_sample(run, spec, pt, samples);
   if (spec.count > 0) where += " sample " + std::to_string(pt.sample);

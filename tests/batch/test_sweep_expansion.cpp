@@ -121,16 +121,20 @@ TEST(BatchExpansion, ElementPointersReachDefaultArraysAndQuaternions) {
 TEST(BatchExpansion, ValuesThatAreValidOnlyTogetherCanBeSetInAnyOrder) {
   // "set" is applied key by key (in sorted order): /detector/type = "esc" before the /sensors/esc
   // it needs, and /output/trace between them, whose parent /output the base lacks (a run document
-  // is parsed there only for a pointer that indexes into an array).
+  // is parsed there only for a pointer that indexes into an array), and /initial_state/position/2, which
+  // does (the pointers with an index are set after the others).
   const std::string text = R"({
     "base": {"failures": [{"time": 0.5, "rotors": [6]}], "sensors": {"accelerometer": {}},
              "detector": {"type": "wrench"}, "simulation": {"duration": 1}},
-    "set": {"/detector/type": "esc", "/output/trace": false, "/sensors/esc": {"rate": 1000}}
+    "set": {"/detector/type": "esc", "/initial_state/position/2": -1, "/output/trace": false,
+            "/sensors/esc": {"rate": 1000}}
   })";
   const auto e = expand_text(text);
   ASSERT_EQ(e.runs.size(), 1u);
   EXPECT_TRUE(e.runs[0].scenario.simulation.sensors.has_esc);
   EXPECT_FALSE(e.runs[0].scenario.output.trace);
+  EXPECT_EQ(e.runs[0].scenario.initial_state.x[2], -1.0);  // an index into a default array, set last
+  EXPECT_EQ(e.runs[0].scenario.initial_state.x[0], 0.0);
 }
 
 TEST(BatchExpansion, ShardsArePartition) {
