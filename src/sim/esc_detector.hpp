@@ -9,18 +9,23 @@
 //
 // Each rotor's predicted and measured speeds pass the same first-order filter of gain K; the
 // residual r_i is their difference, and the statistic g_i = |r_i| / speed_scale, g = max_i g_i.
+// With a modelled lag the command also passes through the shortest and the longest lag of
+// rotor_time_constant x (1 +- lag_uncertainty), and r_i is the distance outside the three
+// predictions (a lag 10 ms off the model otherwise left a residual over the threshold when a
+// reconfigured controller stepped a command).
 // Decision: g over the threshold for `persistence` seconds. Isolation: every rotor whose g_i is
 // over the threshold then, each on its own reading: its efficiency is the ratio of the filtered
 // speeds squared, (omega_measured / omega_predicted)^2 times the efficiency before; below
-// `stop_below`, or a rotor faster than its command (stuck at a thrust: no input a controller can
-// use), it is a stop. With a modelled rotor lag tau the ratio r approaches its end value as
-// eta + c exp(-t / tau), so the efficiency is the one it is heading for, r + tau dr/dt (the rate
-// over the last 6 ms), and a loss is isolated once what is still to come is within 0.05 (or 3 tau
-// after the alarm): a rotor still spinning down is isolated once, as the stop it becomes, not
-// first as a loss. The channel is per rotor, so the opposite pairs that the wrench cannot tell
-// apart (sim/wrench_detector.hpp) are no ambiguity here; a rotor the controller holds near idle
-// still turns at sqrt(u_min / k_T) (111 rad/s at u_min = 0.1046 N), so its stop shows. A rotor
-// commanded to 0 N shows nothing, and loses nothing.
+// `stop_below`, or a rotor faster than a healthy rotor under its command (stuck at a thrust: no
+// input a controller can use), it is a stop; a loss isolated before that reads faster than its
+// prediction is revised up. With a modelled rotor lag tau the ratio r approaches its end value as
+// eta + c exp(-t / tau), so the efficiency is the one it is heading for, r + (r - r_then) /
+// (exp(h / tau) - 1) over the last h = 6 ms, and a loss is isolated once what is still to come is within 0.05
+// (or 3 tau after the alarm): a rotor still spinning down is isolated once, as the stop it becomes, not first
+// as a loss. The channel is per rotor, so the opposite pairs that the wrench cannot tell apart
+// (sim/wrench_detector.hpp) are no ambiguity here; a rotor the controller holds near idle still turns at
+// sqrt(u_min / k_T) (111 rad/s at u_min = 0.1046 N), so its stop shows. A rotor commanded to 0 N shows
+// nothing, and loses nothing.
 #include <array>
 #include <vector>
 
